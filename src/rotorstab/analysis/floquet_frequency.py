@@ -444,7 +444,18 @@ def continuous_modes(exponents, partners, rotor_speed, period, segments, harmoni
             # them (the reported σ is then within NEAR_DOUBLE·|σ| of the larger, and of the same sign)
             same = pair[j - 1] == b
             close = np.abs(sa - sb) <= NEAR_DOUBLE * np.maximum(np.abs(sa), np.abs(sb))
-            pick = np.where((tie | close) & same, rep[j - 1], pick)
+            keep = rep[j - 1]
+            # where a conjugate pair has just turned real, its members are a tie of the tracking (which
+            # branch got which root is round-off): the root nearer the frequency reported at j − 1
+            # continues the branch, and at equal frequencies the less damped root is reported
+            turned = same & (partners[j - 1] != a) & (partners[j] == a)
+            if np.any(turned):
+                before = np.abs(lam[j - 1, np.where(rep[j - 1], a, b)].imag)
+                da = np.abs(np.abs(lam[j].imag) - before)
+                db = np.abs(np.abs(lam[j, b].imag) - before)
+                equal = np.abs(da - db) <= 1e-9 * (1.0 + before)
+                keep = np.where(turned, np.where(equal, sa > sb, da < db), keep)
+            pick = np.where((tie | close) & same, keep, pick)
         # exactly one member of each pair
         pick = np.where(a < b, pick, ~pick[b])
         rep[j] = pick
