@@ -175,7 +175,7 @@ def _floquet_chunk(system, rotor_speed, steps, options, integrator, frames, tole
         harmonic[lanes], share[lanes], coefficient[lanes] = top_harmonics(coefficients, energy, harmonics, K)
         # RMS amplitude of each fixed-frame coordinate over all harmonics: a mode's
         # make-up independent of which harmonic is reported (used for labels).
-        amplitude[lanes] = np.sqrt(np.sum(np.abs(coefficients) ** 2, axis=1))
+        amplitude[lanes] = np.sqrt(np.sum(coefficients.real ** 2 + coefficients.imag ** 2, axis=1))
     multipliers = mu_q ** res.segments
     partners = conjugate_partners(mu_q, np.linalg.norm(res.segment, axis=(-2, -1)))
     return (multipliers, exponents_all, partners, vectors, harmonic, share, coefficient,

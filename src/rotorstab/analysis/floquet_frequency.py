@@ -46,18 +46,25 @@ def harmonic_content(samples: np.ndarray, vectors: np.ndarray, exponents: np.nda
     """
     m, S, n2, _ = samples.shape
     n = n2 // 2
+    modes = vectors.shape[-1]
     period = 2.0 * np.pi / rotor_speed
     t = np.arange(S)[None, :] * period[:, None] / S                          # (m, S)
-    q = samples[:, :, :n, :] @ vectors[:, None]                              # (m, S, n, modes)
-    if to_fixed is not None:
-        q = (to_fixed if to_fixed.ndim == 4 else to_fixed[None]) @ q         # (m, S, n_fixed, modes)
-    q = q * np.exp(-exponents[:, None, None, :] * t[:, :, None, None])
-    coefficients = np.fft.fft(q, axis=1) / S                                   # (m, S, n_fixed, modes)
+    top = samples[:, :, :n, :]
+    if to_fixed is not None:                                                 # real, before the modes
+        top = (to_fixed if to_fixed.ndim == 4 else to_fixed[None]) @ top     # (m, S, n_fixed, 2n)
+    n_fixed = top.shape[2]
+    # Φ v as one real product per speed, with the columns Re v, Im v interleaved so that the product is
+    # the complex Φ v in place (numpy would cast Φ to complex)
+    interleaved = np.stack([vectors.real, vectors.imag], axis=-1).reshape(m, n2, 2 * modes)
+    q = (np.ascontiguousarray(top).reshape(m, S * n_fixed, n2) @ interleaved).view(complex)
+    q = q.reshape(m, S, n_fixed, modes)
+    q *= np.exp(-exponents[:, None, :] * t[:, :, None])[:, :, None, :]
+    coefficients = np.fft.fft(q, axis=1)                                       # (m, S, n_fixed, modes)
+    coefficients *= 1.0 / S
     coefficients = np.swapaxes(coefficients, 2, 3)                             # (m, S, modes, n_fixed)
-    w = np.ones(coefficients.shape[-1]) if weights is None else np.asarray(weights, dtype=float)
-    if w.ndim == 2:
-        w = w[:, None, None, :]
-    energy = np.sum(np.abs(coefficients) ** 2 * w, axis=-1)
+    w = np.ones(n_fixed) if weights is None else np.asarray(weights, dtype=float)
+    power = coefficients.real ** 2 + coefficients.imag ** 2
+    energy = power @ w if w.ndim == 1 else np.sum(power * w[:, None, None, :], axis=-1)
     harmonics = np.rint(np.fft.fftfreq(S) * S).astype(int)
     return coefficients, energy, harmonics
 
@@ -300,14 +307,31 @@ def _choose_harmonics(unwrapped, rotor_speed, harmonic, share, continuous: bool)
     crossed |= ~resolved_steps(rotor_speed)[:, None, None, None]          # no continuity across a coarse step
     same = np.eye(MAX_STATES, dtype=bool)[None]
     penalty = np.where(same, 0.0, SWITCH_COST)
-    value = score[0].copy()
-    back = np.zeros((m, B, MAX_STATES), dtype=np.int16)
     dominant = score >= DOMINANT                                                      # (m, B, S)
-    for j in range(1, m):
-        allowed = same | crossed[j] | (dominant[j - 1][:, :, None] & dominant[j][:, None, :])
-        candidate = np.where(allowed, value[:, :, None] - penalty, -np.inf)            # (B, from, to)
-        back[j] = np.argmax(candidate, axis=1)
-        value = np.max(candidate, axis=1) + score[j]
+    allowed = crossed
+    allowed[1:] |= dominant[:-1, :, :, None] & dominant[1:, :, None, :]
+    allowed |= same
+    allowed &= valid[None, :, :, None] & valid[None, :, None, :]       # padding states hold no harmonic
+    # Viterbi over the speeds. Where no branch may change harmonic (only the diagonal is allowed, most
+    # speeds) each state just adds its score: those runs are one cumulative sum, the same additions in
+    # the same order as the step-by-step recursion, and their back-pointers are the identity.
+    switch = np.any(allowed & ~same, axis=(1, 2, 3))
+    switch[0] = True
+    back = np.zeros((m, B, MAX_STATES), dtype=np.int16)
+    back[~switch] = np.arange(MAX_STATES, dtype=np.int16)
+    values = np.empty((m, B, MAX_STATES))
+    values[0] = score[0]
+    starts = np.flatnonzero(switch)
+    for j, stop in zip(starts, np.append(starts[1:], m)):
+        if j > 0:
+            candidate = np.where(allowed[j], values[j - 1][:, :, None] - penalty, -np.inf)   # (B, from, to)
+            back[j] = np.argmax(candidate, axis=1)
+            values[j] = np.max(candidate, axis=1) + score[j]
+        if stop > j + 1:
+            run = score[j + 1:stop].copy()
+            run[0] += values[j]
+            values[j + 1:stop] = np.add.accumulate(run, axis=0)
+    value = values[-1]
     path = np.empty((m, B), dtype=int)
     path[-1] = np.argmax(value, axis=1)
     for j in range(m - 1, 0, -1):
@@ -442,6 +466,8 @@ def continuous_modes(exponents, partners, rotor_speed, period, segments, harmoni
             # the same pair keeps its reported member while the two roots are (nearly) equally damped:
             # a near-double real root whose members sit at different harmonics must not flip between
             # them (the reported σ is then within NEAR_DOUBLE·|σ| of the larger, and of the same sign)
+            # (a pair that was complex at j − 1 has no such member yet: where it turns real the less damped
+            # root is reported, whichever branch the tracking gave it)
             same = pair[j - 1] == b
             close = np.abs(sa - sb) <= NEAR_DOUBLE * np.maximum(np.abs(sa), np.abs(sb))
             keep = rep[j - 1]

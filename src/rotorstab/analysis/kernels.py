@@ -504,19 +504,21 @@ def integrate_numpy(table, offset, speeds, steps, span, a, b, sample_offset, sam
         L = lanes.size
         phi = np.broadcast_to(np.eye(2 * n), (L, 2 * n, 2 * n)).copy()
         F = np.empty((s, L, 2 * n, 2 * n))
+        rows = F.reshape(s, -1)                     # each stage's slopes as one row: the blends are GEMVs
+        blend = h * a
+        final = h * b
         for j in range(k_steps):
             if store:
                 samples[sample_offset[lanes] + j] = phi
             for st in range(s):
-                Y = phi.copy()
-                for l in range(st):
-                    if a[st, l] != 0.0:
-                        Y += (h * a[st, l]) * F[l]
-                F[st, :, :n] = Y[:, n:] * inv[:, None, None]
+                if st:
+                    Y = (blend[st, :st] @ rows[:st]).reshape(L, 2 * n, 2 * n)
+                    Y += phi
+                else:
+                    Y = phi
+                np.multiply(Y[:, n:], inv[:, None, None], out=F[st, :, :n])
                 np.matmul(kc[:, j * s + st], Y, out=F[st, :, n:])
-            for st in range(s):
-                if b[st] != 0.0:
-                    phi += (h * b[st]) * F[st]
+            phi += (final @ rows).reshape(L, 2 * n, 2 * n)
         out[lanes] = phi
 
 if __name__ == "__main__":  # python -m rotorstab.analysis.kernels: compile (or load) the kernel now
