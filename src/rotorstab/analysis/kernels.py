@@ -500,8 +500,10 @@ def integrate_numpy(table, offset, speeds, steps, span, a, b, sample_offset, sam
         inv = 1.0 / om
         weights = inv[:, None] * om[:, None] ** np.arange(pt)[None, :]          # (L, p): Ω^(j−1)
         h = span / k_steps
-        kc = np.einsum("lp,kpij->lkij", weights, table[base:base + k_steps * s])  # (L, k*s, n, 2n)
+        # the tables of step j for these lanes, Σ_p w_p T_p, as one GEMM (L, p) @ (p, s·n·2n) per step
+        nodes = np.moveaxis(table[base:base + k_steps * s], 1, 0).reshape(pt, k_steps, s * n * 2 * n)
         L = lanes.size
+        scale = inv[:, None, None]
         phi = np.broadcast_to(np.eye(2 * n), (L, 2 * n, 2 * n)).copy()
         F = np.empty((s, L, 2 * n, 2 * n))
         rows = F.reshape(s, -1)                     # each stage's slopes as one row: the blends are GEMVs
@@ -510,14 +512,15 @@ def integrate_numpy(table, offset, speeds, steps, span, a, b, sample_offset, sam
         for j in range(k_steps):
             if store:
                 samples[sample_offset[lanes] + j] = phi
+            kc = (weights @ nodes[:, j]).reshape(L, s, n, 2 * n)
             for st in range(s):
                 if st:
                     Y = (blend[st, :st] @ rows[:st]).reshape(L, 2 * n, 2 * n)
                     Y += phi
                 else:
                     Y = phi
-                np.multiply(Y[:, n:], inv[:, None, None], out=F[st, :, :n])
-                np.matmul(kc[:, j * s + st], Y, out=F[st, :, n:])
+                np.multiply(Y[:, n:], scale, out=F[st, :, :n])
+                np.matmul(kc[:, st], Y, out=F[st, :, n:])
             phi += (final @ rows).reshape(L, 2 * n, 2 * n)
         out[lanes] = phi
 
