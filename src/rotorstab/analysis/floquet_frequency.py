@@ -18,6 +18,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from rotorstab.analysis.tracking import held_from
+
 
 def harmonic_content(samples: np.ndarray, vectors: np.ndarray, exponents: np.ndarray, rotor_speed: np.ndarray,
                      to_fixed: np.ndarray | None = None, weights: np.ndarray | None = None):
@@ -455,62 +457,8 @@ def continuous_modes(exponents, partners, rotor_speed, period, segments, harmoni
 
     resolved = resolved_steps(rotor_speed) if track else np.zeros(m, dtype=bool)
     pair = _pairs(partners, eta.real, ~np.isfinite(period), resolved)
-    # the reported member of each pair: the less damped; a conjugate pair keeps the member it had
-    rep = np.empty((m, n2), dtype=bool)
-    for j in range(m):
-        a, b = np.arange(n2), pair[j]
-        sa, sb = eta[j].real, eta[j, b].real
-        tie = sa == sb
-        pick = np.where(tie, lam[j].imag >= 0, sa > sb)
-        if j > 0 and resolved[j]:
-            # the same pair keeps its reported member while the two roots are (nearly) equally damped:
-            # a near-double real root whose members sit at different harmonics must not flip between
-            # them (the reported σ is then within NEAR_DOUBLE·|σ| of the larger, and of the same sign)
-            # (a pair that was complex at j − 1 has no such member yet: where it turns real the less damped
-            # root is reported, whichever branch the tracking gave it)
-            same = pair[j - 1] == b
-            close = np.abs(sa - sb) <= NEAR_DOUBLE * np.maximum(np.abs(sa), np.abs(sb))
-            keep = rep[j - 1]
-            # where a conjugate pair has just turned real, its members are a tie of the tracking (which
-            # branch got which root is round-off): the root nearer the frequency reported at j − 1
-            # continues the branch, and at equal frequencies the less damped root is reported
-            turned = same & (partners[j - 1] != a) & (partners[j] == a)
-            if np.any(turned):
-                before = np.abs(lam[j - 1, np.where(rep[j - 1], a, b)].imag)
-                da = np.abs(np.abs(lam[j].imag) - before)
-                db = np.abs(np.abs(lam[j, b].imag) - before)
-                equal = np.abs(da - db) <= 1e-9 * (1.0 + before)
-                keep = np.where(turned, np.where(equal, sa > sb, da < db), keep)
-            pick = np.where((tie | close) & same, keep, pick)
-        # exactly one member of each pair
-        pick = np.where(a < b, pick, ~pick[b])
-        rep[j] = pick
-    # columns: a pair keeps its column while it persists; new pairs take freed columns by proximity
-    column = np.empty((m, n), dtype=int)                                            # reported branch
-    first = np.flatnonzero(rep[0])
-    column[0] = first[np.argsort(np.abs(lam[0, first].imag), kind="stable")]
-    for j in range(1, m):
-        reported = np.flatnonzero(rep[j])
-        members = {frozenset((int(a), int(pair[j, a]))): int(a) for a in reported}
-        out = np.full(n, -1)
-        free = []
-        for c in range(n):
-            prev = int(column[j - 1, c])
-            key = frozenset((prev, int(pair[j - 1, prev])))
-            if key in members:
-                out[c] = members.pop(key)
-            else:
-                free.append(c)
-        if free:
-            from scipy.optimize import linear_sum_assignment
-
-            left = np.array(list(members.values()))
-            prev_lam = lam[j - 1, column[j - 1, free]]
-            prev_lam = prev_lam.real + 1j * np.abs(prev_lam.imag)
-            new_lam = lam[j, left].real + 1j * np.abs(lam[j, left].imag)
-            r, c = linear_sum_assignment(np.abs(prev_lam[:, None] - new_lam[None, :]))
-            out[np.array(free)[r]] = left[c]
-        column[j] = out
+    rep = _reported_members(eta, lam, pair, partners, resolved)
+    column = _pair_columns(lam, pair, rep)
     take = lambda a: a[rows, column]
     value = take(lam)
     flip = value.imag < 0
@@ -519,3 +467,113 @@ def continuous_modes(exponents, partners, rotor_speed, period, segments, harmoni
     shapes = np.where(flip[..., None], shapes.conj(), shapes)
     harmonics = np.where(flip, -take(h), take(h))
     return eigenvalues, shapes, take(chosen_share), harmonics, take(amplitude), margin
+
+
+def _reported_members(eta, lam, pair, partners, resolved):
+    """(m, 2n) bool: the member of each pair that is reported, exactly one per pair at every speed.
+
+    The less damped root; a conjugate pair keeps the member it had (both are equally damped). The
+    same pair also keeps its reported member while its two real roots are (nearly) equally damped:
+    a near-double real root whose members sit at different harmonics must not flip between them
+    (the reported σ is then within NEAR_DOUBLE·|σ| of the larger, and of the same sign). Where a
+    conjugate pair has just turned real, which branch got which root is a tie of the tracking
+    (round-off): the root nearer the frequency reported at j − 1 continues the branch, and at equal
+    frequencies the less damped root is reported.
+
+    The holds are a forward fill along the sweep; only the speeds where a pair turns real are taken
+    one by one (their choice reads the member reported just before).
+    """
+    m, n2 = eta.shape
+    a = np.arange(n2)
+    sa = eta.real
+    sb = np.take_along_axis(sa, pair, axis=1)
+    tie = sa == sb
+    own = np.where(tie, lam.imag >= 0, sa > sb)                                   # without any hold
+    lower = a[None, :] < pair
+
+    def one_per_pair(pick):
+        return np.where(lower, pick, ~np.take_along_axis(pick, pair, axis=1))
+
+    fresh = one_per_pair(own)
+    same = np.zeros((m, n2), dtype=bool)
+    same[1:] = pair[1:] == pair[:-1]
+    close = np.abs(sa - sb) <= NEAR_DOUBLE * np.maximum(np.abs(sa), np.abs(sb))
+    hold = (tie | close) & same & resolved[:, None]
+    hold[0] = False
+    turned = np.zeros((m, n2), dtype=bool)
+    turned[1:] = (partners[:-1] != a) & (partners[1:] == a)
+    turned &= hold
+    rep = np.empty((m, n2), dtype=bool)
+
+    def fill(lo, hi):                       # rows lo … hi − 1; row lo − 1 is known
+        if hi <= lo:
+            return
+        start = max(lo - 1, 0)
+        held = hold[start:hi].copy()
+        held[0] = False
+        values = fresh[start:hi].copy()
+        if lo > 0:
+            values[0] = rep[lo - 1]
+        filled = np.take_along_axis(values, held_from(held), axis=0)
+        rep[lo:hi] = filled[lo - start:]
+
+    lo = 0
+    for t in np.flatnonzero(turned.any(axis=1)):
+        fill(lo, t)
+        b = pair[t]
+        before = np.abs(lam[t - 1, np.where(rep[t - 1], a, b)].imag)
+        da = np.abs(np.abs(lam[t].imag) - before)
+        db = np.abs(np.abs(lam[t, b].imag) - before)
+        equal = np.abs(da - db) <= 1e-9 * (1.0 + before)
+        keep = np.where(turned[t], np.where(equal, sa[t] > sb[t], da < db), rep[t - 1])
+        pick = np.where(hold[t], keep, own[t])
+        rep[t] = np.where(a < b, pick, ~pick[b])
+        lo = t + 1
+    fill(lo, m)
+    return rep
+
+
+def _pair_columns(lam, pair, rep):
+    """(m, n) reported branch of each output column: a pair keeps its column while it persists, new
+    pairs take freed columns by proximity (an assignment on the eigenvalues).
+
+    Between speeds where the pairing changes every column keeps its pair, and shows whichever
+    member is reported; only the changes are taken one by one.
+    """
+    m, n2 = pair.shape
+    n = n2 // 2
+    column = np.empty((m, n), dtype=int)
+    first = np.flatnonzero(rep[0])
+    column[0] = first[np.argsort(np.abs(lam[0, first].imag), kind="stable")]
+    changes = np.flatnonzero(np.any(pair[1:] != pair[:-1], axis=1)) + 1
+    start = 0
+    for t in [*changes.tolist(), m]:
+        if t > start + 1:                   # rows start + 1 … t − 1: the pairs of row start persist
+            p = column[start]
+            q = pair[start, p]
+            column[start + 1:t] = np.where(rep[start + 1:t][:, p], p, q)
+        if t == m:
+            break
+        reported = np.flatnonzero(rep[t])
+        members = {frozenset((int(x), int(pair[t, x]))): int(x) for x in reported}
+        out = np.full(n, -1)
+        free = []
+        for c in range(n):
+            prev = int(column[t - 1, c])
+            key = frozenset((prev, int(pair[t - 1, prev])))
+            if key in members:
+                out[c] = members.pop(key)
+            else:
+                free.append(c)
+        if free:
+            from scipy.optimize import linear_sum_assignment
+
+            left = np.array(list(members.values()))
+            prev_lam = lam[t - 1, column[t - 1, free]]
+            prev_lam = prev_lam.real + 1j * np.abs(prev_lam.imag)
+            new_lam = lam[t, left].real + 1j * np.abs(lam[t, left].imag)
+            r, c = linear_sum_assignment(np.abs(prev_lam[:, None] - new_lam[None, :]))
+            out[np.array(free)[r]] = left[c]
+        column[t] = out
+        start = t
+    return column

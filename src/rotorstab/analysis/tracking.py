@@ -213,3 +213,15 @@ def _margins(current, scales, cost, pairing):
         gap = np.abs((second - best) / (np.abs(best) + np.abs(second) + 1e-12))
     out = np.where(finite, gap, np.inf).min(axis=1)
     return np.where(finite.any(axis=1), out, 1.0)
+
+
+def held_from(hold) -> np.ndarray:
+    """(m, n) row each entry takes its value from: itself, or where ``hold`` the row it holds from.
+
+    A forward fill along the sweep: a run of held entries copies the last row before it.
+
+    >>> held_from(np.array([[False], [True], [True], [False], [True]]))[:, 0].tolist()
+    [0, 0, 0, 3, 3]
+    """
+    steps = np.arange(hold.shape[0])[:, None]
+    return np.maximum.accumulate(np.where(hold, 0, steps), axis=0)

@@ -24,6 +24,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from rotorstab.analysis.tracking import held_from
+
 
 #: Cost bonus for keeping the previous speed's label along a tracked branch (see the module docstring).
 STICKINESS = float(np.log(1.5))
@@ -150,20 +152,8 @@ def _order_whirl_pairs(cols, frequency, branch_freq, indices) -> np.ndarray:
         fill = member & ~clear
         fill[0] = False
         fill[1:] &= member[:-1]
-        cols = np.take_along_axis(np.where(member & clear, nearer, cols), _held_from(fill), axis=0)
+        cols = np.take_along_axis(np.where(member & clear, nearer, cols), held_from(fill), axis=0)
     return cols
-
-
-def _held_from(hold) -> np.ndarray:
-    """(m, n) row each entry takes its value from: itself, or where ``hold`` the row it holds from.
-
-    A forward fill along the sweep: a run of held entries copies the last row before it.
-
-    >>> _held_from(np.array([[False], [True], [True], [False], [True]]))[:, 0].tolist()
-    [0, 0, 0, 3, 3]
-    """
-    steps = np.arange(hold.shape[0])[:, None]
-    return np.maximum.accumulate(np.where(hold, 0, steps), axis=0)
 
 
 def _settle_repeated(cols, eigenvalues, tol: float = 1e-6) -> np.ndarray:
@@ -194,7 +184,7 @@ def _settle_repeated(cols, eigenvalues, tol: float = 1e-6) -> np.ndarray:
     grouped = near.sum(-1) >= 2                                                     # (m, n)
     persist = np.zeros((m, n), dtype=bool)
     persist[1:] = grouped[1:] & np.all(near[1:] == near[:-1], axis=-1)
-    src = _held_from(persist)                                                      # run starts
+    src = held_from(persist)                                                      # run starts
     events = np.flatnonzero(np.any(grouped & ~persist, axis=1))
     events = events[events > 0]
     columns = np.arange(n)
