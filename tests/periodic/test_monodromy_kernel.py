@@ -321,3 +321,37 @@ def test_auto_policy_runs_a_small_sweep_in_numpy_without_starting_numba(tmp_path
             assert not kernels.use_numpy_kernel(small)
     finally:
         kernels._policy, kernels._numpy_seconds, kernels._compiled = old
+
+
+def test_a_short_run_starts_its_background_compile_when_it_exits(monkeypatch):
+    """Cold cache, front-end policy: a run whose numpy kernels pass numba's start-up budget but stay short
+    (< LONG_RUN_SECONDS) says it is compiling now and starts the compile at exit (not competing with its
+    own figures); a long run starts it at once."""
+    import atexit
+    import subprocess as sp
+
+    from rotorstab.analysis import notices
+
+    started, registered = [], []
+    monkeypatch.setattr(kernels, "cache_is_warm", lambda: False)
+    monkeypatch.setattr(kernels, "_numba_available", lambda: True)
+    monkeypatch.setattr(kernels, "_background", None)
+    monkeypatch.setattr(kernels, "_deferred", False)
+    monkeypatch.setattr(kernels, "_compiled", False)
+    monkeypatch.setattr(kernels, "_policy", "auto")
+    monkeypatch.delenv(kernels.KERNEL_ENV, raising=False)
+    monkeypatch.setattr(notices, "_done", False)
+    monkeypatch.setattr(atexit, "register", lambda fn: registered.append(fn))
+    monkeypatch.setattr(sp, "Popen", lambda *a, **k: started.append(a) or object())
+    monkeypatch.setattr(kernels, "_numpy_seconds", 1.5 * kernels.NUMBA_START_SECONDS)
+    assert kernels.use_numpy_kernel(1.0)
+    assert registered == [kernels.compile_in_background] and not started and kernels._background is None
+    assert kernels.use_numpy_kernel(1.0) and len(registered) == 1          # registered once
+    registered[0]()                                                         # the exit hook
+    assert len(started) == 1 and kernels._background is not None
+    # a long run: at once
+    monkeypatch.setattr(kernels, "_background", None)
+    monkeypatch.setattr(kernels, "_deferred", False)
+    monkeypatch.setattr(kernels, "_numpy_seconds", kernels.LONG_RUN_SECONDS + 1.0)
+    assert kernels.use_numpy_kernel(1.0)
+    assert len(started) == 2 and len(registered) == 1

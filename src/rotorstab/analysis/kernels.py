@@ -379,11 +379,30 @@ def _notify() -> None:
     notices.compiling()
 
 
-def compile_in_background():
-    """Start (once per process) a detached, low-priority process that compiles the kernel into the cache."""
-    global _background
+#: CPU seconds of numpy kernels after which a run counts as long: its background compile starts at once
+#: (it may finish in time for the rest of the run). A shorter run starts it when the process exits,
+#: so that the compile does not compete with this run's figures and files on a small machine.
+LONG_RUN_SECONDS = 5.0
+_deferred = False
+
+
+def compile_in_background(at_exit: bool = False):
+    """Start (once per process) a detached, low-priority process that compiles the kernel into the cache.
+
+    With ``at_exit`` it starts when this process exits (``atexit``; forked children leave through
+    ``os._exit`` and start none); the notice is given now either way.
+    """
+    global _background, _deferred
     if _background is not None or not _numba_available():
         return _background
+    if at_exit:
+        if not _deferred:
+            import atexit
+
+            _deferred = True
+            _notify()
+            atexit.register(compile_in_background)
+        return None
     import subprocess
 
     _notify()
@@ -415,7 +434,7 @@ def use_numpy_kernel(work: float = float("inf")) -> bool:
         if _numpy_seconds + work * NUMPY_SECONDS_PER_WORK < NUMBA_START_SECONDS:
             return True
         if not cache_is_warm():
-            compile_in_background()
+            compile_in_background(at_exit=_numpy_seconds < LONG_RUN_SECONDS)
             return True
     return False
 
