@@ -554,26 +554,24 @@ def _pair_columns(lam, pair, rep):
             column[start + 1:t] = np.where(rep[start + 1:t][:, p], p, q)
         if t == m:
             break
+        # a pair is known by (lower member, upper member); columns whose pair still exists show its member
         reported = np.flatnonzero(rep[t])
-        members = {frozenset((int(x), int(pair[t, x]))): int(x) for x in reported}
+        now = np.minimum(reported, pair[t, reported]) * n2 + np.maximum(reported, pair[t, reported])
+        prev = column[t - 1]
+        was = np.minimum(prev, pair[t - 1, prev]) * n2 + np.maximum(prev, pair[t - 1, prev])
+        kept = np.isin(was, now)
         out = np.full(n, -1)
-        free = []
-        for c in range(n):
-            prev = int(column[t - 1, c])
-            key = frozenset((prev, int(pair[t - 1, prev])))
-            if key in members:
-                out[c] = members.pop(key)
-            else:
-                free.append(c)
-        if free:
+        out[kept] = reported[np.argsort(now)[np.searchsorted(np.sort(now), was[kept])]]
+        free = np.flatnonzero(~kept)
+        if free.size:
             from scipy.optimize import linear_sum_assignment
 
-            left = np.array(list(members.values()))
-            prev_lam = lam[t - 1, column[t - 1, free]]
+            left = reported[~np.isin(now, was)]
+            prev_lam = lam[t - 1, prev[free]]
             prev_lam = prev_lam.real + 1j * np.abs(prev_lam.imag)
             new_lam = lam[t, left].real + 1j * np.abs(lam[t, left].imag)
             r, c = linear_sum_assignment(np.abs(prev_lam[:, None] - new_lam[None, :]))
-            out[np.array(free)[r]] = left[c]
+            out[free[r]] = left[c]
         column[t] = out
         start = t
     return column
