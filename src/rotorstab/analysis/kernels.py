@@ -350,8 +350,10 @@ POLICIES = ("numba", "numpy", "auto")
 _policy: Optional[str] = None
 _background: Optional[object] = None
 #: CPU seconds of numba's import and kernel start-up from a warm cache (≈1 s on the 2-core reference
-#: machine, benchmarks/bench_first_run.py); the "auto" policy's budget for numpy kernels, kept below it.
-NUMBA_START_SECONDS = 0.8
+#: machine, ≈1.4 s on a slower day of the same machine: import 1.0 s, cache load 0.44 s,
+#: benchmarks/bench_first_run.py and bench_floquet.py); the "auto" policy's budget for numpy kernels
+#: (rent until the rent paid equals the price of buying: numpy until it has cost one start-up).
+NUMBA_START_SECONDS = 1.0
 #: CPU seconds of the numpy scheme per unit of :func:`kernel_work` (6.5e-9 for the default sweep's
 #: 391 lanes on the reference machine, ~7e-8 for single lanes, whose Python overhead dominates).
 NUMPY_SECONDS_PER_WORK = 8e-9
