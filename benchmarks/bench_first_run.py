@@ -24,7 +24,10 @@ phase (CPU and wall, exclusive of nested phases: importing the CLI, the analysis
 rest, which includes the lazy imports of numpy/scipy/matplotlib/pandas on first use), timed inside the
 CLI process by wrapping those functions.
 
-Run: ``python benchmarks/bench_first_run.py``.
+With ``BENCH_BASELINE=<git revision>`` the warm run of that revision (installed the same way, its
+kernel cache filled first) is timed interleaved with this tree's, and the ratios are printed.
+
+Run: ``python benchmarks/bench_first_run.py`` (``BENCH_BASELINE=dc52598 python benchmarks/bench_first_run.py``).
 """
 
 from __future__ import annotations
@@ -116,6 +119,19 @@ def main():
            "ROTORSTAB_KERNEL": "numpy"})
     rows = {k: [] for k in ("import rotorstab.cli", "first run, policy auto", "first run, compile in process",
                             "warm run")}
+    baseline = os.environ.get("BENCH_BASELINE")          # a git revision whose warm run is timed interleaved
+    if baseline:
+        base_src, base_site = work / "baseline-src", work / "baseline-site"
+        base_src.mkdir()
+        archive = subprocess.run(["git", "-C", str(ROOT), "archive", baseline], check=True, capture_output=True)
+        subprocess.run(["tar", "-x", "-C", str(base_src)], input=archive.stdout, check=True)
+        subprocess.run([sys.executable, "-m", "pip", "install", "-q", "--no-deps", "--target", str(base_site),
+                        str(base_src)], check=True)
+        base_run_env = {**base_env, "PYTHONPATH": str(base_site), "XDG_CACHE_HOME": str(work / "cache-baseline")}
+        subprocess.run([sys.executable, "-m", "rotorstab.analysis.kernels"], env=base_run_env, check=True)
+        timed([*cli, "analyze", "--example", "hammond", "--damper-out", "1", "--out", str(work / "baseline-0")],
+              base_run_env)                               # its bytecode, untimed
+        rows[f"warm run, baseline {baseline}"] = []
     notices = set()
     chosen_dirs = set()
     for r in range(REPEATS):
@@ -142,6 +158,10 @@ def main():
                 wall, cpu, out = timed([*cli, "analyze", "--example", "hammond", "--damper-out", "1", "--out",
                                         str(work / f"warm-{r}")], env)
                 rows["warm run"].append((wall, cpu))
+                if baseline:
+                    wall, cpu, out = timed([*cli, "analyze", "--example", "hammond", "--damper-out", "1", "--out",
+                                            str(work / f"baseline-{r + 1}")], base_run_env)
+                    rows[f"warm run, baseline {baseline}"].append((wall, cpu))
         env = {**base_env, "PYTHONPATH": str(site), "XDG_CACHE_HOME": str(work / "cache-import")}
         wall, cpu, _ = timed([sys.executable, "-c", "import rotorstab.cli"], env)
         rows["import rotorstab.cli"].append((wall, cpu))
@@ -175,6 +195,12 @@ def main():
     warm = statistics.median(v[0] for v in rows["warm run"])
     first_cpu = statistics.median(v[1] for v in rows["first run, policy auto"])
     warm_cpu = statistics.median(v[1] for v in rows["warm run"])
+    if baseline:
+        pairs = list(zip(rows[f"warm run, baseline {baseline}"], rows["warm run"]))
+        for k, unit in ((0, "wall"), (1, "CPU")):
+            ratios = [b[k] / t[k] for b, t in pairs]
+            print(f"warm run, baseline {baseline} / this tree ({unit}, interleaved): min {min(ratios):.2f}x, "
+                  f"median {statistics.median(ratios):.2f}x")
     print(f"GOAL first run < {GOAL_FIRST:.0f} s wall: {'PASS' if first < GOAL_FIRST else 'FAIL'} "
           f"({first:.1f} s wall, {first_cpu:.1f} s CPU)")
     print(f"GOAL warm run < {GOAL_WARM} s wall: {'PASS' if warm < GOAL_WARM else 'FAIL'} "
