@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from rotorstab.analysis.tracking import held_from
+from rotorstab.analysis.tracking import held_from, track_modes
 
 
 def harmonic_content(samples: np.ndarray, vectors: np.ndarray, exponents: np.ndarray, rotor_speed: np.ndarray,
@@ -410,10 +410,7 @@ def continuous_modes(exponents, partners, rotor_speed, period, segments, harmoni
     eigenvalues (m, n), shapes (m, n, n_fixed), participation (m, n), harmonic (m, n),
     amplitude (m, n, n_fixed), margin (m,)
     """
-    from rotorstab.analysis.tracking import track_modes
-
     m, n2 = exponents.shape
-    n = n2 // 2
     rows = np.arange(m)[:, None]
     margin = np.ones(m)
     # Each exponent is tracked through its dominant-harmonic representative η + i h₁Ω: the distances are
