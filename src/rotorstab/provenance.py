@@ -110,12 +110,12 @@ def provenance(*, deck_path=None, inputs=None, method: str = "", checks: Optiona
 
 def method_checks(results) -> dict:
     """The numerical self-checks a results object carries, with what each one means."""
-    extra = json.loads(results.dataset.attrs.get("extra", "{}"))
+    extra = json.loads(results.attrs.get("extra", "{}"))
     out = {}
     if results.method == "floquet" or "liouville_error_max" in extra:
         out["liouville_error_max"] = extra.get("liouville_error_max")
         out["step_error_max"] = extra.get("step_error_max")
-        part = results.dataset["participation"].values
+        part = results.values("participation")
         out["participation_min"] = float(part.min()) if part.size else None
         out["meaning"] = ("Liouville: |ln det Φ(T) − ∫ tr A dt|; step doubling: relative change of Φ(T) "
                           "when the step is halved; participation: energy share of the reported harmonic")

@@ -78,8 +78,12 @@ class ModalResults:
     def dataset(self, value: "xr.Dataset") -> None:
         self._dataset, self._plain = value, None
 
+    def values(self, name: str) -> np.ndarray:
+        """The values of a variable or coordinate (``"participation"`` …), from the Dataset or,
+        before it is built, the plain arrays (no xarray import)."""
+        return self._values(name)
+
     def _values(self, name: str) -> np.ndarray:
-        """The values of a variable or coordinate, from the Dataset or, before it is built, the arrays."""
         if self._plain is None:
             return self.dataset[name].values
         data, coords, _ = self._plain
@@ -89,6 +93,23 @@ class ModalResults:
     @property
     def _attrs(self) -> dict:
         return self._plain[2] if self._plain is not None else self.dataset.attrs
+
+    @property
+    def attrs(self) -> dict:
+        """The metadata (the Dataset's ``attrs``: ``method``, ``extra``, …), without building the Dataset."""
+        return self._attrs
+
+    def has_variable(self, name: str) -> bool:
+        """True if ``name`` is a data variable or coordinate (``"shape_real"`` …), without building the Dataset.
+
+        >>> res = ModalResults.from_arrays([1.0, 2.0], [[-1 + 2j], [-1 + 3j]])
+        >>> res.has_variable("real_part"), res.has_variable("shape_real"), "xarray" in str(type(res._plain))
+        (True, False, False)
+        """
+        if self._plain is None:
+            return name in self.dataset.variables
+        data, coords, _ = self._plain
+        return name in data or name in coords
 
     def add_variable(self, name: str, variable) -> None:
         """Add a data variable: ``(dims, values[, attrs])`` as for :class:`xarray.Dataset`, or a DataArray."""

@@ -42,6 +42,27 @@ def test_specs_pass_plotly_validation_and_keep_every_point(damper_out):
                                          res.dataset["real_part"].values[3, 0], res.damping_ratio[3, 0]])
 
 
+def test_specs_from_plain_arrays_equal_specs_from_the_dataset(damper_out, tmp_path):
+    """The report reads plain arrays (no xarray import in the CLI's process); the same results read
+    back from results.nc, where xarray's labelled selection gives the reference lines, make the same
+    figures. ``fresh`` is a new object that has not built its Dataset."""
+    deck, res = damper_out
+    fresh = rs.analyze(deck, res.rotor_speed, damper_out=[1])
+    assert fresh._plain is not None and fresh.has_variable("reference_frequency")
+    res.to_netcdf(tmp_path / "r.nc")
+    loaded = ModalResults.from_netcdf(tmp_path / "r.nc")
+    for make in (coleman_spec, damping_spec, lambda r: damping_spec(r, quantity="damping_ratio")):
+        a, b = make(fresh), make(loaded)
+        assert json.dumps(a, sort_keys=True) == json.dumps(b, sort_keys=True)
+    assert fresh._plain is not None                        # the specs did not build the Dataset
+    lines = [t for t in coleman_spec(fresh)["data"] if t.get("meta") == "reference"]
+    ref = loaded.dataset["reference_frequency"]
+    assert len(lines) == ref.sizes["reference_line"] > 0
+    for t, name in zip(lines, ref["reference_line"].values):
+        assert t["hovertext"] == str(name)
+        np.testing.assert_allclose(t["y"], ref.sel(reference_line=name).values / (2 * np.pi), rtol=0, atol=0)
+
+
 def test_non_finite_values_are_gaps_and_the_payload_is_strict_json(damper_out):
     _, res = damper_out
     ds = res.dataset.copy(deep=True)

@@ -21,7 +21,7 @@ def _branch_traces(results, y):
     toggles the label's whole family; customdata per point: rpm, Hz, σ, ζ, label."""
     rpm = results.rotor_speed_rpm
     freq = results.frequency_hz
-    sigma = results.dataset["real_part"].values
+    sigma = results.values("real_part")
     zeta = results.damping_ratio
     labels = results.labels
     x = json_numbers(rpm)
@@ -78,11 +78,11 @@ def coleman_spec(results, measured: Sequence = ()) -> dict:
     a validated ``plotly.graph_objects.Figure`` (the tests check the schema that way).
     """
     data = _branch_traces(results, results.frequency_hz)
-    if "reference_frequency" in results.dataset:
-        ref = results.dataset["reference_frequency"]
+    if results.has_variable("reference_frequency"):     # plain arrays: the report needs no xarray (~0.6 s)
+        ref = results.values("reference_frequency")      # (rotor_speed, reference_line), rad/s
         x = json_numbers(results.rotor_speed_rpm)
-        for i, line in enumerate(ref["reference_line"].values):
-            data.append(dict(type="scatter", x=x, y=json_numbers(ref.sel(reference_line=line).values / (2 * np.pi)),
+        for i, line in enumerate(results.values("reference_line")):
+            data.append(dict(type="scatter", x=x, y=json_numbers(ref[:, i] / (2 * np.pi)),
                              mode="lines", line=dict(dash="dash", color="#999", width=1), name="uncoupled",
                              legendgroup="uncoupled", showlegend=i == 0, hovertext=str(line),
                              hoverinfo="text+x+y", meta="reference"))
@@ -93,7 +93,7 @@ def coleman_spec(results, measured: Sequence = ()) -> dict:
 
 def damping_spec(results, measured: Sequence = (), quantity: str = "real_part") -> dict:
     """Modal damping as plotly JSON: Re λ (1/s) or ζ against rotor speed, measured points with error bars."""
-    y = results.dataset["real_part"].values if quantity == "real_part" else results.damping_ratio
+    y = results.values("real_part") if quantity == "real_part" else results.damping_ratio
     data = _branch_traces(results, y) + _measured_traces(measured, quantity)
     zero = dict(type="line", xref="x domain", x0=0, x1=1, yref="y", y0=0.0, y1=0.0,
                 line=dict(width=1, color="black"))
@@ -178,7 +178,7 @@ def analysis_report(results, path, summary: Optional[dict] = None, deck=None, me
     embedded = _embedded_image(mode_shape_file, "mode shape") if mode_shapes else None
     if embedded:
         sections.append(("Mode shape of the least-damped mode", embedded))
-    elif mode_shapes and "shape_real" in results.dataset:
+    elif mode_shapes and results.has_variable("shape_real"):
         try:
             from rotorstab.mode_shapes import plot_mode_shape
 
