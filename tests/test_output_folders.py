@@ -168,7 +168,7 @@ def test_failed_write_stops_the_figure_child_before_removing_the_staging_folder(
     """A writer fails (or Ctrl-C arrives) while the forked figure child is still rendering into the
     staging folder: the child is stopped first, so it can neither leave a half-removed staging folder
     nor write late files (CI once found ``.o.rotorstab-staging-*`` left after SIGINT)."""
-    from rotorstab.io.outputs import _FigureProcess
+    from rotorstab.io.figure_processes import FigureProcesses as _FigureProcess
 
     monkeypatch.delenv("ROTORSTAB_SERIAL_OUTPUT", raising=False)
 
@@ -196,7 +196,7 @@ def test_interrupt_while_waiting_for_the_children_still_stops_them(tmp_path, mon
     left ``.o.rotorstab-staging-*`` when SIGINT landed in that wait)."""
     import signal
 
-    from rotorstab.io.outputs import _FigureProcess
+    from rotorstab.io.figure_processes import FigureProcesses as _FigureProcess
 
     monkeypatch.delenv("ROTORSTAB_SERIAL_OUTPUT", raising=False)
 

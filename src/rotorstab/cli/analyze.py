@@ -44,61 +44,65 @@ def register(app: typer.Typer) -> None:
         from rotorstab.requirements import Requirement, check_range, exit_status
 
         requirement = Requirement.parse(operating_range, min_damping_ratio, min_decay_rate)
-        with warnings.catch_warnings(record=True) as odd:
-            warnings.simplefilter("always", PlausibilityWarning)
-            loaded = load_deck_or_example(deck, example)
-        from rotorstab.cli import console
-        from rotorstab.io.outputs import summary_dict, write_analysis
-        from rotorstab.study import as_model, deck_damper_out
+        from rotorstab.io.figure_processes import WarmProcesses
 
-        if rotor_speed is None:
-            rotor_speed = loaded.rotor_speed
-        check_range(requirement, rotor_speed)          # bad input before any work: exit 2
-        points = []
-        if measured is not None:
-            from rotorstab.measured import load_measured
+        # two figure children, forked now: their matplotlib/xarray imports overlap the deck and the analysis
+        with WarmProcesses(2) as warm:
+            with warnings.catch_warnings(record=True) as odd:
+                warnings.simplefilter("always", PlausibilityWarning)
+                loaded = load_deck_or_example(deck, example)
+            from rotorstab.cli import console
+            from rotorstab.io.outputs import summary_dict, write_analysis
+            from rotorstab.study import as_model, deck_damper_out
 
-            points = load_measured(measured, measured_rpm)
-        chosen = as_model(loaded).damper_out(damper_out).choose_method(method)
-        amplitude_axis = _amplitude_axis(as_model(loaded), amplitudes)
-        with warnings.catch_warnings(record=True) as caught:
-            warnings.simplefilter("always", AccuracyWarning)
-            results, extra_figures, comparison = _run(loaded, rotor_speed, method, damper_out, chosen, compare)
-        inoperative = sorted(set(damper_out) | set(deck_damper_out(loaded)))
-        summary = summary_dict(results, loaded.title, loaded.source, loaded.path, requirement=requirement,
-                               damper_inoperative=inoperative)
-        summary["warnings"] = [str(w.message) for w in (*odd, *caught)
-                               if issubclass(w.category, (AccuracyWarning, PlausibilityWarning))]
-        for w in caught:
-            if not issubclass(w.category, AccuracyWarning):
-                warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
-        summary["model"] = loaded.model
-        summary["damper_inoperative"] = inoperative
-        if comparison is not None:
-            summary["comparison"] = comparison
-        if amplitude_axis is not None:
-            from rotorstab.lco_study import limit_cycle_analysis
-            from rotorstab.results import ModalResults
+            if rotor_speed is None:
+                rotor_speed = loaded.rotor_speed
+            check_range(requirement, rotor_speed)          # bad input before any work: exit 2
+            points = []
+            if measured is not None:
+                from rotorstab.measured import load_measured
 
-            moving = rotor_speed > 0
-            study = limit_cycle_analysis(loaded, rotor_speed[moving], amplitude_axis, method=method,
-                                         damper_out=damper_out)
-            extra_figures["lco"] = study.plot()
-            summary["limit_cycles"] = study.summary()
-            if moving.all():
-                results = ModalResults(study.attach(results.dataset))
-        measured_rows = None
-        if points:
-            from rotorstab.measured import compare
+                points = load_measured(measured, measured_rpm)
+            chosen = as_model(loaded).damper_out(damper_out).choose_method(method)
+            amplitude_axis = _amplitude_axis(as_model(loaded), amplitudes)
+            with warnings.catch_warnings(record=True) as caught:
+                warnings.simplefilter("always", AccuracyWarning)
+                results, extra_figures, comparison = _run(loaded, rotor_speed, method, damper_out, chosen, compare)
+            inoperative = sorted(set(damper_out) | set(deck_damper_out(loaded)))
+            summary = summary_dict(results, loaded.title, loaded.source, loaded.path, requirement=requirement,
+                                   damper_inoperative=inoperative)
+            summary["warnings"] = [str(w.message) for w in (*odd, *caught)
+                                   if issubclass(w.category, (AccuracyWarning, PlausibilityWarning))]
+            for w in caught:
+                if not issubclass(w.category, AccuracyWarning):
+                    warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
+            summary["model"] = loaded.model
+            summary["damper_inoperative"] = inoperative
+            if comparison is not None:
+                summary["comparison"] = comparison
+            if amplitude_axis is not None:
+                from rotorstab.lco_study import limit_cycle_analysis
+                from rotorstab.results import ModalResults
 
-            measured_rows = compare(results, points)
-            summary["measured"] = {"file": str(measured), "residuals": measured_rows}
-        from rotorstab.report import analysis_report
+                moving = rotor_speed > 0
+                study = limit_cycle_analysis(loaded, rotor_speed[moving], amplitude_axis, method=method,
+                                             damper_out=damper_out)
+                extra_figures["lco"] = study.plot()
+                summary["limit_cycles"] = study.summary()
+                if moving.all():
+                    results = ModalResults(study.attach(results.dataset))
+            measured_rows = None
+            if points:
+                from rotorstab.measured import compare
 
-        report = lambda path: analysis_report(results, path, summary, deck=loaded, measured=points,  # noqa: E731
-                                              comparison=measured_rows, warnings=summary["warnings"],
-                                              mode_shape_file=path.parent / f"mode_shape.{fmt}")
-        paths = write_analysis(results, out, summary, fmt, extra_figures, {"report.html": report})
+                measured_rows = compare(results, points)
+                summary["measured"] = {"file": str(measured), "residuals": measured_rows}
+            from rotorstab.report import analysis_report
+
+            report = lambda path: analysis_report(results, path, summary, deck=loaded, measured=points,  # noqa: E731
+                                                  comparison=measured_rows, warnings=summary["warnings"],
+                                                  mode_shape_file=path.parent / f"mode_shape.{fmt}")
+            paths = write_analysis(results, out, summary, fmt, extra_figures, {"report.html": report}, warm=warm)
         _print_summary(console, summary, paths)
         if requirement.given and exit_status(summary["verdict"]):
             raise typer.Exit(exit_status(summary["verdict"]))

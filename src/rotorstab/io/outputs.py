@@ -9,9 +9,6 @@ from __future__ import annotations
 
 import json
 import math
-import os
-import shutil
-import tempfile
 from pathlib import Path
 
 import numpy as np
@@ -42,7 +39,7 @@ def summary_dict(results: ModalResults, title: str = "", source: str = "", deck_
     ``damper_inoperative``: 1-based blades whose lag damper was out in this run (the deck's
     echoed input keeps its own values; the run's options and the Deutsch note use these)."""
     from rotorstab.provenance import deutsch_note, method_checks, provenance
-    extra = json.loads(results.dataset.attrs.get("extra", "{}"))
+    extra = json.loads(results.attrs.get("extra", "{}"))
     classical = extra.pop("classical", {})
     rpm = results.rotor_speed_rpm
     out = {
@@ -191,32 +188,28 @@ def write_json(path, data) -> None:
 
 
 def write_analysis(results: ModalResults, out_dir, summary: dict, fmt: str = "png", extra_figures: dict | None = None,
-                   extra_writers: dict | None = None) -> list[Path]:
+                   extra_writers: dict | None = None, warm=None) -> list[Path]:
     """Write summary.json, report.md, modes.csv, results.nc, coleman.FMT, damping.FMT (+ extra figures).
 
     Returns the final paths. Nothing appears in ``out_dir`` unless all files
-    were produced. Two forked child processes (:class:`_FigureProcess`) render the
-    Coleman and damping figures, and the mode-shape figure and ``results.nc``,
-    while this one writes the other files; ``extra_writers`` (e.g. ``report.html``,
-    which embeds ``mode_shape.FMT``) run after the children have finished.
+    were produced. Two forked children (:class:`~rotorstab.io.figure_processes.FigureProcesses`)
+    render the Coleman and damping figures, and the mode-shape figure,
+    ``results.nc`` and ``modes.csv``, while this one writes the other files;
+    ``warm``, a :class:`~rotorstab.io.figure_processes.WarmProcesses` entered
+    before the analysis, provides children that have imported matplotlib
+    meanwhile. ``extra_writers`` (e.g. ``report.html``, which embeds
+    ``mode_shape.FMT``) run after the children have finished.
     """
+    from rotorstab.io.figure_processes import FigureProcesses
+
     extra_figures = extra_figures or {}
-    figures = {f"coleman.{fmt}": lambda path: save_figure(results.plot_coleman(), path, fmt),
-               f"damping.{fmt}": lambda path: save_figure(results.plot_damping(), path, fmt)}
     least = summary.get("least_damped") or {}
-    second = {}
-    optional = set()
-    if "shape_real" in results.dataset and _finite(least.get("real_part_per_s")) is not None:
-        optional.add(f"mode_shape.{fmt}")
-        second[f"mode_shape.{fmt}"] = lambda path: _save_mode_shape(results, least, path, fmt)
-    # netCDF in the second child too: xarray's writer imports dask.distributed (~0.4 s) to ask for a
-    # scheduler, even for in-memory data
-    second["results.nc"] = results.to_netcdf
-    background = _FigureProcess([figures, second], optional)
+    # netCDF and CSV in a child too: xarray's and pandas' imports (~0.5 s each) stay out of this process
+    background = FigureProcesses([(analysis_figures, results, fmt), (analysis_files, results, least, fmt)],
+                                 optional={f"mode_shape.{fmt}"}, warm=warm)
     writers = {
         ".figures-started": background.start,
         "summary.json": lambda path: write_json(path, summary),
-        "modes.csv": results.to_csv,
     }
     for name, fig in extra_figures.items():
         writers[f"{name}.{fmt}"] = lambda path, fig=fig: save_figure(fig, path, fmt)
@@ -234,122 +227,25 @@ def write_analysis(results: ModalResults, out_dir, summary: dict, fmt: str = "pn
         background.reap()
 
 
+def analysis_figures(results: ModalResults, fmt: str) -> dict:
+    """The writers of ``coleman.FMT`` and ``damping.FMT`` (one figure-process group)."""
+    return {f"coleman.{fmt}": lambda path: save_figure(results.plot_coleman(), path, fmt),
+            f"damping.{fmt}": lambda path: save_figure(results.plot_damping(), path, fmt)}
+
+
+def analysis_files(results: ModalResults, least: dict, fmt: str) -> dict:
+    """The writers of ``mode_shape.FMT`` (when the results carry shapes and a finite least-damped
+    mode), ``results.nc`` and ``modes.csv`` (the other figure-process group)."""
+    files = {}
+    if results.has_variable("shape_real") and _finite(least.get("real_part_per_s")) is not None:
+        files[f"mode_shape.{fmt}"] = lambda path: _save_mode_shape(results, least, path, fmt)
+    files["results.nc"] = results.to_netcdf
+    files["modes.csv"] = results.to_csv
+    return files
+
+
 def _save_mode_shape(results: ModalResults, least: dict, path, fmt: str) -> Path:
     """``mode_shape.FMT``: the least-damped mode's hub whirl, rotor view and histories."""
     from rotorstab.mode_shapes import plot_mode_shape
 
     return save_figure(plot_mode_shape(results, least["rotor_speed_rpm"], least["mode"]), path, fmt)
-
-
-class _FigureProcess:
-    """Render figure writers in forked children (one per group) while the parent writes the other files.
-
-    Each child writes into the same staging folder (figures atomically, through
-    :func:`~rotorstab.results.save_figure`) and exits 0 only when every file of its
-    group was written; :meth:`finish` waits for them and re-renders in this process
-    the group of a child that failed or could not be started (no ``fork``, other
-    threads running, ``ROTORSTAB_SERIAL_OUTPUT`` set), so errors surface here as
-    before. On two or more cores the wall time of the figures overlaps the CSV and
-    HTML writing and each other (``benchmarks/bench_outputs.py``); each child pays
-    its own imports (matplotlib), a little more CPU for less waiting.
-    The two ``.figures-*`` entries of the writers dict are markers that write nothing.
-    """
-
-    def __init__(self, writers, optional=()):
-        # one child per group of writers (a dict is one group)
-        self.groups = [dict(writers)] if isinstance(writers, dict) else [dict(g) for g in writers if g]
-        self.optional = set(optional)
-        self.pids: dict[int, int] = {}                 # group index → child pid
-        self.done: dict[int, bool] = {}                # group index → the child exited 0
-        self.folder = None
-
-    def start(self, marker: Path) -> None:
-        import os
-        import threading
-
-        self.folder = marker.parent
-        if (not hasattr(os, "fork") or threading.active_count() > 1
-                or os.environ.get("ROTORSTAB_SERIAL_OUTPUT")):
-            return
-        for index, group in enumerate(self.groups):
-            try:
-                pid = os.fork()
-            except OSError:
-                return                                 # the rest is rendered here by finish()
-            if pid == 0:                               # the child: render, then leave without cleanup
-                status = 1
-                try:
-                    _die_with_parent()
-                    for name, write in group.items():
-                        try:
-                            write(self.folder / name)
-                        except Exception:
-                            if name not in self.optional:
-                                raise
-                    status = 0
-                except BaseException:
-                    pass
-                finally:
-                    os._exit(status)
-            self.pids[index] = pid
-
-    def finish(self, marker: Path) -> None:
-        """Wait for the children; render here what they did not write. An optional figure that fails
-        is left out (``report.html`` then says why), a required one raises."""
-        self._wait()
-        for index, group in enumerate(self.groups):
-            ok = self.done.get(index, False)
-            for name, write in group.items():
-                if ok and (self.folder / name).is_file():
-                    continue
-                if name in self.optional and ok:
-                    continue                       # the child tried and failed: the report retries and says why
-                try:
-                    write(self.folder / name)
-                except Exception:
-                    if name not in self.optional:
-                        raise
-
-    def _wait(self) -> None:
-        import os
-
-        for index, pid in list(self.pids.items()):
-            # forgotten only once reaped: an interruption inside waitpid leaves it to stop() to kill
-            try:
-                _, status = os.waitpid(pid, 0)
-                ok = os.WIFEXITED(status) and os.WEXITSTATUS(status) == 0
-            except ChildProcessError:
-                ok = False
-            del self.pids[index]
-            self.done[index] = ok
-
-    def stop(self) -> None:
-        """Stop the children still running (an error or an interruption here) and wait for them, before
-        the staging folder they write into is removed: no late file, no folder left behind."""
-        import os
-        import signal
-
-        for pid in self.pids.values():
-            try:
-                os.kill(pid, signal.SIGKILL)
-            except ProcessLookupError:
-                pass
-        self._wait()
-
-    def reap(self) -> None:
-        """Wait for children still running (an earlier writer failed): no zombie, no late writes."""
-        self._wait()
-
-
-def _die_with_parent() -> None:
-    """Linux: have the kernel stop this (child) process when its parent dies (PR_SET_PDEATHSIG)."""
-    import signal
-    import sys
-
-    if sys.platform.startswith("linux"):
-        try:
-            import ctypes
-
-            ctypes.CDLL(None, use_errno=True).prctl(1, int(signal.SIGKILL))   # PR_SET_PDEATHSIG = 1
-        except Exception:  # pragma: no cover - best effort
-            pass

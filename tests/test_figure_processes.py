@@ -1,0 +1,164 @@
+"""Figure processes forked before the analysis (:class:`rotorstab.io.figure_processes.WarmProcesses`).
+
+Each test checks something a broken implementation gets wrong: the group rendered by a warm child
+(not the parent), an earlier child not held up by a later one, children without a group stopped,
+a failed child's group rendered again here, a stop leaving no late file, and the CLI's outputs
+identical whether the children were warm, forked late or absent.
+"""
+
+import json
+import os
+import subprocess
+import sys
+import time
+
+import pytest
+
+from rotorstab.io.atomic import write_folder
+from rotorstab.io.figure_processes import FigureProcesses, WarmProcesses, can_fork
+
+pytestmark = pytest.mark.skipif(not hasattr(os, "fork"), reason="the figure children are forked (POSIX)")
+
+
+def _need_fork():
+    if not can_fork():
+        pytest.skip("no fork in this process (threads running)")
+
+
+def pid_writer(name, delay=0.0):
+    """A recipe factory (module level, so it pickles): ``name`` gets the pid of the process that wrote it."""
+    def write(path):
+        time.sleep(delay)
+        path.write_text(str(os.getpid()))
+    return {name: write}
+
+
+def failing_in_children(name, parent):
+    """Fails in any process but ``parent``: the parent's re-render succeeds."""
+    def write(path):
+        if os.getpid() != parent:
+            raise RuntimeError("child failed")
+        path.write_text(str(os.getpid()))
+    return {name: write}
+
+
+def _reaped(pid):
+    try:
+        os.waitpid(pid, os.WNOHANG)
+    except ChildProcessError:
+        return True
+    return False
+
+
+def test_a_warm_child_renders_its_group(tmp_path, monkeypatch):
+    monkeypatch.delenv("ROTORSTAB_SERIAL_OUTPUT", raising=False)
+    _need_fork()
+    with WarmProcesses(2, modules=()) as warm:
+        pids = [pid for pid, _ in warm.children]
+        assert warm.ready == 2
+        background = FigureProcesses([(pid_writer, "a.txt"), (pid_writer, "b.txt")], warm=warm)
+        write_folder(tmp_path / "o", {".start": background.start, ".done": background.finish},
+                     before_cleanup=background.stop)
+        assert warm.ready == 0
+    writers = {int((tmp_path / "o" / n).read_text()) for n in ("a.txt", "b.txt")}
+    assert writers == set(pids) and os.getpid() not in writers
+    assert all(_reaped(pid) for pid in pids)
+
+
+def test_an_earlier_child_is_not_held_up_by_a_later_one(tmp_path, monkeypatch):
+    """The second child is forked while the first one's pipe is open; unless it closes that copy, the
+    first child never sees the end of its group and waits for the second to exit."""
+    monkeypatch.delenv("ROTORSTAB_SERIAL_OUTPUT", raising=False)
+    _need_fork()
+    with WarmProcesses(2, modules=()) as warm:
+        first = warm.send((pid_writer, "a.txt"), tmp_path)
+        assert first is not None and warm.ready == 1          # the second child still waits
+        deadline = time.monotonic() + 20
+        while not (tmp_path / "a.txt").exists() and time.monotonic() < deadline:
+            time.sleep(0.02)
+        assert (tmp_path / "a.txt").read_text() == str(first)
+        _, status = os.waitpid(first, 0)
+        assert os.WIFEXITED(status) and os.WEXITSTATUS(status) == 0
+        second = warm.children[0][0]
+    assert _reaped(second)                                     # stopped when the block ended
+
+
+def test_children_without_a_group_are_stopped_on_an_error(monkeypatch):
+    monkeypatch.delenv("ROTORSTAB_SERIAL_OUTPUT", raising=False)
+    _need_fork()
+    with pytest.raises(ValueError):
+        with WarmProcesses(2) as warm:
+            pids = [pid for pid, _ in warm.children]
+            raise ValueError("bad deck")
+    assert len(pids) == 2 and all(_reaped(pid) for pid in pids) and warm.ready == 0
+
+
+def test_a_group_that_does_not_pickle_gets_a_child_of_its_own(tmp_path, monkeypatch):
+    monkeypatch.delenv("ROTORSTAB_SERIAL_OUTPUT", raising=False)
+    _need_fork()
+    with WarmProcesses(1, modules=()) as warm:
+        warm_pid = warm.children[0][0]
+        background = FigureProcesses([{"a.txt": lambda p: p.write_text(str(os.getpid()))}], warm=warm)
+        write_folder(tmp_path / "o", {".start": background.start, ".done": background.finish},
+                     before_cleanup=background.stop)
+        assert warm.ready == 1                                 # a lambda does not pickle: not sent
+    writer = int((tmp_path / "o" / "a.txt").read_text())
+    assert writer not in (os.getpid(), warm_pid)
+    assert _reaped(warm_pid)
+
+
+def test_the_group_of_a_failed_warm_child_is_rendered_here(tmp_path, monkeypatch):
+    monkeypatch.delenv("ROTORSTAB_SERIAL_OUTPUT", raising=False)
+    _need_fork()
+    with WarmProcesses(1, modules=()) as warm:
+        background = FigureProcesses([(failing_in_children, "a.txt", os.getpid())], warm=warm)
+        write_folder(tmp_path / "o", {".start": background.start, ".done": background.finish},
+                     before_cleanup=background.stop)
+        assert background.done == {0: False}                   # the child did fail
+    assert (tmp_path / "o" / "a.txt").read_text() == str(os.getpid())
+
+
+def test_a_stop_leaves_no_late_file(tmp_path, monkeypatch):
+    monkeypatch.delenv("ROTORSTAB_SERIAL_OUTPUT", raising=False)
+    _need_fork()
+
+    def fail(path):
+        raise KeyboardInterrupt
+
+    with WarmProcesses(1, modules=()) as warm:
+        background = FigureProcesses([(pid_writer, "slow.txt", 2.0)], warm=warm)
+        with pytest.raises(KeyboardInterrupt):
+            write_folder(tmp_path / "o", {".start": background.start, "summary.json": fail},
+                         before_cleanup=background.stop)
+        assert not background.pids
+    time.sleep(2.5)                                            # longer than the child would have taken
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_without_fork_there_are_no_warm_children(monkeypatch):
+    monkeypatch.setenv("ROTORSTAB_SERIAL_OUTPUT", "1")
+    with WarmProcesses(2) as warm:
+        assert warm.ready == 0
+        assert warm.send((pid_writer, "a.txt"), "/nonexistent") is None
+
+
+def _cli(args, env):
+    return subprocess.run([sys.executable, "-m", "rotorstab.cli", *args], capture_output=True, text=True, env=env)
+
+
+@pytest.mark.parametrize("example", ["hammond-damper-out"])
+def test_cli_outputs_do_not_depend_on_how_the_figures_were_rendered(tmp_path, example):
+    """The console script (dask hidden, warm children) and a serial run (ROTORSTAB_SERIAL_OUTPUT: no
+    child at all) write the same modes.csv and summary, and the same files."""
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join(sys.path))
+    args = ["analyze", "--example", example, "--rpm", "200:300:51"]
+    warm = _cli([*args, "--out", str(tmp_path / "warm")], env)
+    serial = _cli([*args, "--out", str(tmp_path / "serial")], dict(env, ROTORSTAB_SERIAL_OUTPUT="1"))
+    assert warm.returncode == 0 and serial.returncode == 0, warm.stderr + serial.stderr
+    names = sorted(p.name for p in (tmp_path / "warm").iterdir())
+    assert names == sorted(p.name for p in (tmp_path / "serial").iterdir())
+    assert {"coleman.png", "damping.png", "mode_shape.png", "results.nc", "modes.csv", "report.html"} <= set(names)
+    assert (tmp_path / "warm" / "modes.csv").read_bytes() == (tmp_path / "serial" / "modes.csv").read_bytes()
+    a, b = (json.loads((tmp_path / d / "summary.json").read_text()) for d in ("warm", "serial"))
+    a.pop("provenance", None), b.pop("provenance", None)
+    assert a == b
