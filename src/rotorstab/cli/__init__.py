@@ -121,8 +121,46 @@ def _run(argv, click_exceptions, abort) -> None:
     sys.exit(code if isinstance(code, int) else 0)     # as typer's standalone mode did: always SystemExit
 
 
+#: The commands that use dask (``dask.distributed``); every other command hides it, see :func:`_hide_dask`.
+USES_DASK = ("study",)
+
+
+def _hide_dask(args: list[str]) -> bool:
+    """Hide dask from a process that runs one command which never uses it; True if hidden.
+
+    pint (``pint.compat``) and xarray (its duck-array check, on the first Dataset)
+    import dask whenever it is installed, only to recognise dask arrays: about
+    0.75 s of every run on the reference machine, a seventh of a warm
+    ``rotorstab analyze``. A ``None`` entry in :data:`sys.modules` makes
+    ``import dask`` raise ImportError, which both treat as "not installed". Only
+    a process of its own does this (never an in-process ``main([...])``, whose
+    caller may use dask), and not for :data:`USES_DASK` or a dask already imported.
+    """
+    command = next((a for a in args if not a.startswith("-")), None)
+    if command is None or command in USES_DASK or "dask" in sys.modules:
+        return False
+    sys.modules["dask"] = None
+    return True
+
+
+def _one_blas_thread() -> None:
+    """One OpenBLAS thread in a process of its own, unless the user set ``OPENBLAS_NUM_THREADS``.
+
+    The products of the CLI's analyses are small (blocks of lanes of a 12-state
+    system, per-speed eigenproblems): a second BLAS thread gains nothing, and it
+    spins while the figure children (:class:`~rotorstab.io.figure_processes.WarmProcesses`)
+    hold the other core, which cost the default ``analyze`` 0.9 s of CPU (2.0 →
+    3.1 s, ``benchmarks/bench_first_run.py``). Set before numpy is first imported,
+    which reads it once; study workers (separate processes) inherit it, as Dask advises.
+    """
+    os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
+
 def main(argv: list[str] | None = None) -> None:
     """Entry point of the ``rotorstab`` console script."""
+    if argv is None:
+        _hide_dask(sys.argv[1:])
+        _one_blas_thread()
     _kernel_notice()
     try:
         from typer._click import exceptions as click_exceptions  # typer >= 0.20 bundles its own click
@@ -133,9 +171,48 @@ def main(argv: list[str] | None = None) -> None:
     signal.signal(signal.SIGINT, _raise_interrupted)   # from here on, cleanup (finally) runs before exit
     try:
         _run(argv, click_exceptions, abort)
+    except SystemExit as exc:
+        if argv is None:
+            signal.signal(signal.SIGINT, signal.SIG_IGN)
+            _leave(exc.code)
+        raise
     finally:
         if argv is None:        # a process of its own: the work is done (or failed and said so); a Ctrl-C now
             signal.signal(signal.SIGINT, signal.SIG_IGN)   # would only kill the interpreter's teardown (exit -2)
+
+
+def _leave(code) -> None:
+    """End a process of its own now, without the interpreter's teardown; returns only where it cannot.
+
+    Freeing every module and object at exit costs about 0.3 s of each run on the
+    reference machine (measured from the end of :func:`main` to the end of the
+    process: 0.30-0.34 s, against 0.02 s this way). What a normal exit does that
+    matters still happens: the ``atexit`` handlers run (the deferred kernel compile,
+    logging), and stdout and stderr are flushed. Every output file is already
+    closed (written atomically), every figure child reaped. Returns, leaving it to
+    the normal exit, when another thread still runs (a normal exit would join it)
+    or Python has no ``atexit._run_exitfuncs``.
+    """
+    import atexit
+    import threading
+
+    run_exit_handlers = getattr(atexit, "_run_exitfuncs", None)
+    if run_exit_handlers is None or threading.active_count() > 1:
+        return
+    if code is None:
+        status = 0
+    elif isinstance(code, int):
+        status = code
+    else:                                   # as Python does for sys.exit("text")
+        print(code, file=sys.stderr)
+        status = 1
+    run_exit_handlers()
+    for stream in (sys.stdout, sys.stderr):
+        try:
+            stream.flush()
+        except Exception:                   # a closed pipe: nothing more can be said
+            pass
+    os._exit(status)
 
 
 def _one_line(text: str) -> None:
