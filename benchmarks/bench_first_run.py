@@ -61,10 +61,11 @@ def timed(cmd, env):
 
 
 PHASES = """
-import sys, time
+import atexit, sys, time
 c0, w0 = time.process_time(), time.perf_counter()
-from rotorstab.cli import main
+from rotorstab.cli import main, own_process
 spent = {"import rotorstab.cli": (time.process_time() - c0, time.perf_counter() - w0)}
+own_process(sys.argv[1:])                   # as main() does, before the imports below load numpy
 import rotorstab.study, rotorstab.io.outputs, rotorstab.report
 stack = []
 def timer(module, name, label):
@@ -86,16 +87,15 @@ def timer(module, name, label):
 timer(rotorstab.study, "analyze", "analysis (study.analyze)")
 timer(rotorstab.report, "analysis_report", "HTML report (plotly)")
 timer(rotorstab.io.outputs, "write_analysis", "files + figures (write_analysis)")
+def report():                               # main() leaves through os._exit after the atexit handlers
+    total = (time.process_time() - c0, time.perf_counter() - w0)
+    spent["rest (lazy imports, deck, verdict)"] = (total[0] - sum(v[0] for v in spent.values()),
+                                                  total[1] - sum(v[1] for v in spent.values()))
+    spent["total"] = total
+    print("PHASES", repr(spent), flush=True)
+atexit.register(report)
 sys.argv[0] = "rotorstab"
-try:
-    main()
-except SystemExit:
-    pass
-total = (time.process_time() - c0, time.perf_counter() - w0)
-spent["rest (lazy imports, deck, verdict)"] = (total[0] - sum(v[0] for v in spent.values()),
-                                              total[1] - sum(v[1] for v in spent.values()))
-spent["total"] = total
-print("PHASES", repr(spent))
+main()
 """
 
 

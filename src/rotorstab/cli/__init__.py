@@ -156,11 +156,18 @@ def _one_blas_thread() -> None:
     os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 
+def own_process(args: list[str]) -> None:
+    """The start-up of a process that runs one command (``args``, without the program name) and
+    exits: :func:`_hide_dask` and :func:`_one_blas_thread`, before anything imports numpy.
+    :func:`main` calls it for the console script; ``benchmarks/bench_first_run.py`` too."""
+    _hide_dask(args)
+    _one_blas_thread()
+
+
 def main(argv: list[str] | None = None) -> None:
     """Entry point of the ``rotorstab`` console script."""
     if argv is None:
-        _hide_dask(sys.argv[1:])
-        _one_blas_thread()
+        own_process(sys.argv[1:])
     _kernel_notice()
     try:
         from typer._click import exceptions as click_exceptions  # typer >= 0.20 bundles its own click
