@@ -292,20 +292,28 @@ def test_auto_policy_runs_a_small_sweep_in_numpy_without_starting_numba(tmp_path
     """The default 391-speed sweep costs ~0.4 s in the numpy scheme, less than numba's start-up: the
     front-end policy neither imports numba nor starts a compile, and a sweep predicted to cost more
     than the budget goes to numba (cold cache: numpy now and a background compile)."""
-    probe = ("import sys; from rotorstab.analysis import kernels; kernels.set_policy('auto'); "
+    probe = ("import sys, time; from rotorstab.analysis import kernels; kernels.set_policy('auto'); "
+             "calls = []; numpy_scheme = kernels.integrate_numpy\n"
+             "def timed(*args):\n"
+             "    start = time.process_time(); numpy_scheme(*args); calls.append(time.process_time() - start)\n"
+             "kernels.integrate_numpy = timed\n"
              "import rotorstab as rs; rs.analyze(rs.load_example('hammond'), damper_out=[1]); "
-             "print('numba' in sys.modules, kernels._background is None, round(kernels._numpy_seconds, 3))")
+             "print('numba' in sys.modules, kernels._background is None, round(kernels._numpy_seconds, 3), "
+             "round(calls[-1] if calls else 0.0, 3))")
     env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / "cache"), "PYTHONPATH": str(Path(__file__).resolve().parents[2] / "src")}
     env.pop(kernels.KERNEL_ENV, None)
     out = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, env=env, check=True)
-    imported, no_compile, spent = out.stdout.split()
+    imported, no_compile, spent, last = out.stdout.split()
     # The policy counts measured CPU time, so on a loaded machine (CI with parallel work) the numpy
     # calls can use the budget up and the rest of the sweep legitimately goes to numba: then the
     # switch must have come after the numpy scheme spent a large part of the budget, never at once.
+    # A call is chosen on its predicted cost, so a loaded machine can also carry the last numpy call
+    # past the budget (CI once measured 1.001 s): every call must have started within it.
     if imported == "True":
         assert float(spent) > 0.3 * kernels.NUMBA_START_SECONDS, out.stdout
     else:
-        assert no_compile == "True" and 0 < float(spent) < kernels.NUMBA_START_SECONDS, out.stdout
+        assert no_compile == "True" and 0 < float(last) <= float(spent), out.stdout
+        assert float(spent) - float(last) < kernels.NUMBA_START_SECONDS, out.stdout
     # the rule itself: within the budget numpy, beyond it numba (warm) — with the process's spent time counted
     old = (kernels._policy, kernels._numpy_seconds, kernels._compiled)
     try:
