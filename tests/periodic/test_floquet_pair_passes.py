@@ -2,7 +2,9 @@
 
 ``_reported_members`` (which member of each pair is reported) and ``_pair_columns`` (which column a
 pair keeps) were loops over the speeds; they are now forward fills with only the speeds where a pair
-turns real, or the pairing changes, taken one by one. The references below are the loops they
+turns real, or the pairing changes, taken one by one. ``_pairs`` (the pairing itself) fills the
+partner each branch will have backwards in one pass and takes only the speeds with a real branch one
+by one. The references below are the loops they
 replaced, kept as the definition (a refactor-equivalence check, not a physics route: the physics of
 the branches is tested in test_floquet_branches.py and test_floquet_order_invariance.py). Equality is
 exact, on hypothesis-generated pairings with persistence, ties, near-double roots, conjugate pairs
@@ -14,7 +16,7 @@ from __future__ import annotations
 import numpy as np
 from hypothesis import given, settings, strategies as st
 
-from rotorstab.analysis.floquet_frequency import NEAR_DOUBLE, _pair_columns, _reported_members
+from rotorstab.analysis.floquet_frequency import NEAR_DOUBLE, _pair_columns, _pairs, _reported_members
 
 
 def reference_members(eta, lam, pair, partners, resolved):
@@ -73,6 +75,43 @@ def reference_columns(lam, pair, rep):
     return column
 
 
+def reference_pairs(partners, real_part, frozen=None, resolved=None):
+    m, n2 = partners.shape
+    own = np.arange(n2)
+    future = np.full((m, n2), -1)
+    nxt = np.full(n2, -1)
+    if resolved is None:
+        resolved = np.ones(m, dtype=bool)
+    for j in range(m - 1, -1, -1):
+        if j + 1 < m and not resolved[j + 1]:
+            nxt = np.full(n2, -1)
+        cplx = partners[j] != own
+        nxt = np.where(cplx, partners[j], nxt)
+        future[j] = nxt
+    pair = np.full((m, n2), -1)
+    for j in range(m):
+        cur = np.where(partners[j] != own, partners[j], -1)
+        real = cur < 0
+        if frozen is not None and frozen[j]:
+            pass
+        elif j > 0 and resolved[j]:
+            for a in np.flatnonzero(real):
+                q = pair[j - 1, a]
+                if cur[a] < 0 and q != a and real[q] and cur[q] < 0 and pair[j - 1, q] == a:
+                    cur[a], cur[q] = q, a
+        for a in np.flatnonzero(real & (cur < 0) & ~(frozen[j] if frozen is not None else False)):
+            q = future[j, a]
+            if cur[a] < 0 and q >= 0 and q != a and real[q] and cur[q] < 0 and future[j, q] == a:
+                cur[a], cur[q] = q, a
+        rest = np.flatnonzero(cur < 0)
+        rest = rest[np.argsort(-real_part[j, rest], kind="stable")]
+        half = rest.size // 2
+        for a, q in zip(rest[:half], rest[half:2 * half]):
+            cur[a], cur[q] = q, a
+        pair[j] = cur
+    return pair
+
+
 @st.composite
 def pairings(draw):
     """Branches 0 … 2n−1 paired at m speeds; pairs persist or are re-drawn, each pair is a conjugate
@@ -121,3 +160,18 @@ def test_vectorised_passes_equal_their_definitions(case):
     assert np.array_equal(rep, expected)
     assert np.all(rep.sum(axis=1) == pair.shape[1] // 2)             # one member of each pair
     assert np.array_equal(_pair_columns(lam, pair, rep), reference_columns(lam, pair, rep))
+
+
+@settings(max_examples=300, deadline=None)
+@given(pairings(), st.integers(0, 2 ** 32 - 1), st.sampled_from([0.0, 0.1, 0.5]))
+def test_the_pairing_equals_its_definition(case, seed, frozen_share):
+    """``_pairs`` against the speed-by-speed loops it replaced: conjugates, real pairs that persist or
+    split, a real branch taking its future partner, unresolved steps cutting the look-ahead, and frozen
+    (Ω = 0) speeds; with and without the optional masks."""
+    eta, _, _, partners, resolved = case
+    frozen = np.random.default_rng(seed).random(partners.shape[0]) < frozen_share
+    for args in ((frozen, resolved), (None, resolved), (frozen, None), (None, None)):
+        expected = reference_pairs(partners, eta.real, *args)
+        got = _pairs(partners, eta.real, *args)
+        assert np.array_equal(got, expected)
+        assert np.array_equal(got[np.arange(got.shape[0])[:, None], got], np.broadcast_to(np.arange(got.shape[1]), got.shape))

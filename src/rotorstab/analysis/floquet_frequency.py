@@ -355,18 +355,21 @@ def _pairs(partners, real_part, frozen=None, resolved=None):
     """
     m, n2 = partners.shape
     own = np.arange(n2)
-    future = np.full((m, n2), -1)
-    nxt = np.full(n2, -1)
     if resolved is None:
         resolved = np.ones(m, dtype=bool)
-    for j in range(m - 1, -1, -1):
-        if j + 1 < m and not resolved[j + 1]:
-            nxt = np.full(n2, -1)
-        cplx = partners[j] != own
-        nxt = np.where(cplx, partners[j], nxt)
-        future[j] = nxt
-    pair = np.full((m, n2), -1)
-    for j in range(m):
+    cplx = partners != own
+    # future[j, a]: a's partner at the first speed ≥ j where a is complex, looking no further than the
+    # next speed whose step is not resolved (a backward fill within runs of resolved steps)
+    rows = np.arange(m)
+    ahead = np.minimum.accumulate(np.where(cplx, rows[:, None], m)[::-1], axis=0)[::-1]
+    run = np.cumsum(np.concatenate([[False], ~resolved[1:]]))             # a new run at each unresolved step
+    valid = ahead < m
+    ahead = np.where(valid, ahead, 0)
+    future = np.where(valid & (run[ahead] == run[:, None]), partners[ahead, own], -1)
+    # a speed where every branch is complex pairs the conjugates and nothing else: only the speeds with a
+    # real branch are taken one by one (each may read the pairing of the speed before)
+    pair = np.where(cplx.all(axis=1)[:, None], partners, -1)
+    for j in np.flatnonzero(~cplx.all(axis=1)):
         cur = np.where(partners[j] != own, partners[j], -1)
         real = cur < 0
         if frozen is not None and frozen[j]:
