@@ -4,7 +4,8 @@
 pair keeps) were loops over the speeds; they are now forward fills with only the speeds where a pair
 turns real, or the pairing changes, taken one by one. ``_pairs`` (the pairing itself) fills the
 partner each branch will have backwards in one pass and takes only the speeds with a real branch one
-by one. The references below are the loops they
+by one; its step at one speed (``_pair_speed``) is unchanged, and the physics of the pairing is
+tested in test_floquet_branches.py. The references below are the loops they
 replaced, kept as the definition (a refactor-equivalence check, not a physics route: the physics of
 the branches is tested in test_floquet_branches.py and test_floquet_order_invariance.py). Equality is
 exact, on hypothesis-generated pairings with persistence, ties, near-double roots, conjugate pairs
@@ -16,7 +17,7 @@ from __future__ import annotations
 import numpy as np
 from hypothesis import given, settings, strategies as st
 
-from rotorstab.analysis.floquet_frequency import NEAR_DOUBLE, _pair_columns, _pairs, _reported_members
+from rotorstab.analysis.floquet_frequency import NEAR_DOUBLE, _pair_columns, _pair_speed, _pairs, _reported_members
 
 
 def reference_members(eta, lam, pair, partners, resolved):
@@ -76,6 +77,8 @@ def reference_columns(lam, pair, rep):
 
 
 def reference_pairs(partners, real_part, frozen=None, resolved=None):
+    """The loop ``_pairs`` replaced: the look-ahead partner filled backwards one speed at a time, and
+    every speed paired in turn (the step at one speed, :func:`_pair_speed`, is unchanged and shared)."""
     m, n2 = partners.shape
     own = np.arange(n2)
     future = np.full((m, n2), -1)
@@ -85,30 +88,12 @@ def reference_pairs(partners, real_part, frozen=None, resolved=None):
     for j in range(m - 1, -1, -1):
         if j + 1 < m and not resolved[j + 1]:
             nxt = np.full(n2, -1)
-        cplx = partners[j] != own
-        nxt = np.where(cplx, partners[j], nxt)
+        nxt = np.where(partners[j] != own, partners[j], nxt)
         future[j] = nxt
     pair = np.full((m, n2), -1)
     for j in range(m):
-        cur = np.where(partners[j] != own, partners[j], -1)
-        real = cur < 0
-        if frozen is not None and frozen[j]:
-            pass
-        elif j > 0 and resolved[j]:
-            for a in np.flatnonzero(real):
-                q = pair[j - 1, a]
-                if cur[a] < 0 and q != a and real[q] and cur[q] < 0 and pair[j - 1, q] == a:
-                    cur[a], cur[q] = q, a
-        for a in np.flatnonzero(real & (cur < 0) & ~(frozen[j] if frozen is not None else False)):
-            q = future[j, a]
-            if cur[a] < 0 and q >= 0 and q != a and real[q] and cur[q] < 0 and future[j, q] == a:
-                cur[a], cur[q] = q, a
-        rest = np.flatnonzero(cur < 0)
-        rest = rest[np.argsort(-real_part[j, rest], kind="stable")]
-        half = rest.size // 2
-        for a, q in zip(rest[:half], rest[half:2 * half]):
-            cur[a], cur[q] = q, a
-        pair[j] = cur
+        pair[j] = _pair_speed(partners[j], pair[j - 1] if j > 0 else None, future[j], real_part[j],
+                              frozen is not None and frozen[j], j > 0 and resolved[j])
     return pair
 
 

@@ -370,27 +370,33 @@ def _pairs(partners, real_part, frozen=None, resolved=None):
     # real branch are taken one by one (each may read the pairing of the speed before)
     pair = np.where(cplx.all(axis=1)[:, None], partners, -1)
     for j in np.flatnonzero(~cplx.all(axis=1)):
-        cur = np.where(partners[j] != own, partners[j], -1)
-        real = cur < 0
-        if frozen is not None and frozen[j]:
-            pass
-        elif j > 0 and resolved[j]:
-            for a in np.flatnonzero(real):
-                q = pair[j - 1, a]
-                if cur[a] < 0 and q != a and real[q] and cur[q] < 0 and pair[j - 1, q] == a:
-                    cur[a], cur[q] = q, a
-        for a in np.flatnonzero(real & (cur < 0) & ~(frozen[j] if frozen is not None else False)):
-            q = future[j, a]
-            if cur[a] < 0 and q >= 0 and q != a and real[q] and cur[q] < 0 and future[j, q] == a:
-                cur[a], cur[q] = q, a
-        rest = np.flatnonzero(cur < 0)
-        rest = rest[np.argsort(-real_part[j, rest], kind="stable")]
-        half = rest.size // 2
-        for a, q in zip(rest[:half], rest[half:2 * half]):
-            cur[a], cur[q] = q, a
-        pair[j] = cur
+        pair[j] = _pair_speed(partners[j], pair[j - 1] if j > 0 else None, future[j], real_part[j],
+                              frozen is not None and frozen[j], j > 0 and resolved[j])
     return pair
 
+
+def _pair_speed(partners, previous, future, real_part, frozen: bool, carry: bool):
+    """The pairing at one speed (see :func:`_pairs`): ``partners`` (2n,) of this speed, ``previous``
+    the pairing of the speed before, ``future`` each branch's partner where it next becomes complex
+    (−1: none), ``carry`` whether the step from the speed before is resolved (its pairs may persist)."""
+    own = np.arange(partners.size)
+    cur = np.where(partners != own, partners, -1)
+    real = cur < 0
+    if not frozen and carry:
+        for a in np.flatnonzero(real):
+            q = previous[a]
+            if cur[a] < 0 and q != a and real[q] and cur[q] < 0 and previous[q] == a:
+                cur[a], cur[q] = q, a
+    for a in np.flatnonzero(real & (cur < 0) & (not frozen)):
+        q = future[a]
+        if cur[a] < 0 and q >= 0 and q != a and real[q] and cur[q] < 0 and future[q] == a:
+            cur[a], cur[q] = q, a
+    rest = np.flatnonzero(cur < 0)
+    rest = rest[np.argsort(-real_part[rest], kind="stable")]
+    half = rest.size // 2
+    for a, q in zip(rest[:half], rest[half:2 * half]):
+        cur[a], cur[q] = q, a
+    return cur
 
 def continuous_modes(exponents, partners, rotor_speed, period, segments, harmonic, share, coefficient,
                      amplitude, vectors=None, track: bool = True):
