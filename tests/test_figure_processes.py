@@ -11,6 +11,7 @@ import os
 import subprocess
 import sys
 import time
+from pathlib import Path
 
 import pytest
 
@@ -20,9 +21,18 @@ from rotorstab.io.figure_processes import FigureProcesses, WarmProcesses, can_fo
 pytestmark = pytest.mark.skipif(not hasattr(os, "fork"), reason="the figure children are forked (POSIX)")
 
 
-def _need_fork():
-    if not can_fork():
-        pytest.skip("no fork in this process (threads running)")
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def in_a_fresh_process(body, tmp_path):
+    """Run ``body(tmp_path)`` in a new interpreter: this test process may hold threads (a dask client of
+    an earlier test module leaves some), and a process with threads forks no figure child, so the
+    scenario would not run. An assertion failing there fails the test with its traceback."""
+    code = ("import pathlib, sys; sys.path[:0] = [%r, %r]; from tests import test_figure_processes as t; "
+            "t.%s(pathlib.Path(%r))" % (str(ROOT), str(ROOT / "src"), body.__name__, str(tmp_path)))
+    env = {k: v for k, v in os.environ.items() if k != "ROTORSTAB_SERIAL_OUTPUT"}
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, timeout=300)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
 
 
 def pid_writer(name, delay=0.0):
@@ -50,9 +60,8 @@ def _reaped(pid):
     return False
 
 
-def test_a_warm_child_renders_its_group(tmp_path, monkeypatch):
-    monkeypatch.delenv("ROTORSTAB_SERIAL_OUTPUT", raising=False)
-    _need_fork()
+def _a_warm_child_renders_its_group(tmp_path):
+    assert can_fork(), "a fresh interpreter with one thread must be able to fork"
     with WarmProcesses(2, modules=()) as warm:
         pids = [pid for pid, _ in warm.children]
         assert warm.ready == 2
@@ -65,11 +74,12 @@ def test_a_warm_child_renders_its_group(tmp_path, monkeypatch):
     assert all(_reaped(pid) for pid in pids)
 
 
-def test_an_earlier_child_is_not_held_up_by_a_later_one(tmp_path, monkeypatch):
-    """The second child is forked while the first one's pipe is open; unless it closes that copy, the
-    first child never sees the end of its group and waits for the second to exit."""
-    monkeypatch.delenv("ROTORSTAB_SERIAL_OUTPUT", raising=False)
-    _need_fork()
+def test_a_warm_child_renders_its_group(tmp_path):
+    in_a_fresh_process(_a_warm_child_renders_its_group, tmp_path)
+
+
+def _an_earlier_child_is_not_held_up_by_a_later_one(tmp_path):
+    assert can_fork(), "a fresh interpreter with one thread must be able to fork"
     with WarmProcesses(2, modules=()) as warm:
         first = warm.send((pid_writer, "a.txt"), tmp_path)
         assert first is not None and warm.ready == 1          # the second child still waits
@@ -83,9 +93,14 @@ def test_an_earlier_child_is_not_held_up_by_a_later_one(tmp_path, monkeypatch):
     assert _reaped(second)                                     # stopped when the block ended
 
 
-def test_children_without_a_group_are_stopped_on_an_error(monkeypatch):
-    monkeypatch.delenv("ROTORSTAB_SERIAL_OUTPUT", raising=False)
-    _need_fork()
+def test_an_earlier_child_is_not_held_up_by_a_later_one(tmp_path):
+    """The second child is forked while the first one's pipe is open; unless it closes that copy, the
+    first child never sees the end of its group and waits for the second to exit."""
+    in_a_fresh_process(_an_earlier_child_is_not_held_up_by_a_later_one, tmp_path)
+
+
+def _children_without_a_group_are_stopped_on_an_error(tmp_path):
+    assert can_fork(), "a fresh interpreter with one thread must be able to fork"
     with pytest.raises(ValueError):
         with WarmProcesses(2) as warm:
             pids = [pid for pid, _ in warm.children]
@@ -93,9 +108,12 @@ def test_children_without_a_group_are_stopped_on_an_error(monkeypatch):
     assert len(pids) == 2 and all(_reaped(pid) for pid in pids) and warm.ready == 0
 
 
-def test_a_group_that_does_not_pickle_gets_a_child_of_its_own(tmp_path, monkeypatch):
-    monkeypatch.delenv("ROTORSTAB_SERIAL_OUTPUT", raising=False)
-    _need_fork()
+def test_children_without_a_group_are_stopped_on_an_error(tmp_path):
+    in_a_fresh_process(_children_without_a_group_are_stopped_on_an_error, tmp_path)
+
+
+def _a_group_that_does_not_pickle_gets_a_child_of_its_own(tmp_path):
+    assert can_fork(), "a fresh interpreter with one thread must be able to fork"
     with WarmProcesses(1, modules=()) as warm:
         warm_pid = warm.children[0][0]
         background = FigureProcesses([{"a.txt": lambda p: p.write_text(str(os.getpid()))}], warm=warm)
@@ -107,9 +125,12 @@ def test_a_group_that_does_not_pickle_gets_a_child_of_its_own(tmp_path, monkeypa
     assert _reaped(warm_pid)
 
 
-def test_the_group_of_a_failed_warm_child_is_rendered_here(tmp_path, monkeypatch):
-    monkeypatch.delenv("ROTORSTAB_SERIAL_OUTPUT", raising=False)
-    _need_fork()
+def test_a_group_that_does_not_pickle_gets_a_child_of_its_own(tmp_path):
+    in_a_fresh_process(_a_group_that_does_not_pickle_gets_a_child_of_its_own, tmp_path)
+
+
+def _the_group_of_a_failed_warm_child_is_rendered_here(tmp_path):
+    assert can_fork(), "a fresh interpreter with one thread must be able to fork"
     with WarmProcesses(1, modules=()) as warm:
         background = FigureProcesses([(failing_in_children, "a.txt", os.getpid())], warm=warm)
         write_folder(tmp_path / "o", {".start": background.start, ".done": background.finish},
@@ -118,9 +139,12 @@ def test_the_group_of_a_failed_warm_child_is_rendered_here(tmp_path, monkeypatch
     assert (tmp_path / "o" / "a.txt").read_text() == str(os.getpid())
 
 
-def test_a_stop_leaves_no_late_file(tmp_path, monkeypatch):
-    monkeypatch.delenv("ROTORSTAB_SERIAL_OUTPUT", raising=False)
-    _need_fork()
+def test_the_group_of_a_failed_warm_child_is_rendered_here(tmp_path):
+    in_a_fresh_process(_the_group_of_a_failed_warm_child_is_rendered_here, tmp_path)
+
+
+def _a_stop_leaves_no_late_file(tmp_path):
+    assert can_fork(), "a fresh interpreter with one thread must be able to fork"
 
     def fail(path):
         raise KeyboardInterrupt
@@ -133,6 +157,10 @@ def test_a_stop_leaves_no_late_file(tmp_path, monkeypatch):
         assert not background.pids
     time.sleep(2.5)                                            # longer than the child would have taken
     assert list(tmp_path.iterdir()) == []
+
+
+def test_a_stop_leaves_no_late_file(tmp_path):
+    in_a_fresh_process(_a_stop_leaves_no_late_file, tmp_path)
 
 
 def test_without_fork_there_are_no_warm_children(monkeypatch):
