@@ -11,28 +11,14 @@ import os
 import subprocess
 import sys
 import time
-from pathlib import Path
 
 import pytest
 
 from rotorstab.io.atomic import write_folder
 from rotorstab.io.figure_processes import FigureProcesses, WarmProcesses, can_fork
+from tests.fresh_process import in_a_fresh_process
 
 pytestmark = pytest.mark.skipif(not hasattr(os, "fork"), reason="the figure children are forked (POSIX)")
-
-
-ROOT = Path(__file__).resolve().parents[1]
-
-
-def in_a_fresh_process(body, tmp_path):
-    """Run ``body(tmp_path)`` in a new interpreter: this test process may hold threads (a dask client of
-    an earlier test module leaves some), and a process with threads forks no figure child, so the
-    scenario would not run. An assertion failing there fails the test with its traceback."""
-    code = ("import pathlib, sys; sys.path[:0] = [%r, %r]; from tests import test_figure_processes as t; "
-            "t.%s(pathlib.Path(%r))" % (str(ROOT), str(ROOT / "src"), body.__name__, str(tmp_path)))
-    env = {k: v for k, v in os.environ.items() if k != "ROTORSTAB_SERIAL_OUTPUT"}
-    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, timeout=300)
-    assert proc.returncode == 0, proc.stdout + proc.stderr
 
 
 def pid_writer(name, delay=0.0):

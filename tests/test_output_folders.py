@@ -19,6 +19,7 @@ import pytest
 from rotorstab.errors import InputError
 from rotorstab.io.atomic import MARKER, check_output_folder, clean_stale, write_folder
 from rotorstab.io.outputs import strict_json, write_json
+from tests.fresh_process import in_a_fresh_process
 
 
 def snapshot(folder: Path) -> dict:
@@ -163,22 +164,19 @@ def test_sigkill_leaves_earlier_or_complete_new_result(tmp_path):
     assert sorted(p.name for p in tmp_path.iterdir()) == ["child.py", "out"]   # leftovers cleaned
 
 
-@pytest.mark.skipif(not hasattr(os, "fork"), reason="the figure child is forked (POSIX)")
-def test_failed_write_stops_the_figure_child_before_removing_the_staging_folder(tmp_path, monkeypatch):
-    """A writer fails (or Ctrl-C arrives) while the forked figure child is still rendering into the
-    staging folder: the child is stopped first, so it can neither leave a half-removed staging folder
-    nor write late files (CI once found ``.o.rotorstab-staging-*`` left after SIGINT)."""
-    from rotorstab.io.figure_processes import FigureProcesses as _FigureProcess
+def _failed_write_stops_the_figure_child_before_removing_the_staging_folder(tmp_path):
+    from rotorstab.io.figure_processes import FigureProcesses, can_fork
 
-    monkeypatch.delenv("ROTORSTAB_SERIAL_OUTPUT", raising=False)
+    assert can_fork(), "a fresh interpreter with one thread must be able to fork"
 
     def slow(path):                                  # a figure that takes a while, then writes
         time.sleep(2.0)
         path.write_text("late")
 
-    background = _FigureProcess({"slow.txt": slow})
+    background = FigureProcesses({"slow.txt": slow})
 
     def fail(path):
+        assert background.pids                       # the child is running
         raise KeyboardInterrupt
 
     out = tmp_path / "o"
@@ -189,16 +187,21 @@ def test_failed_write_stops_the_figure_child_before_removing_the_staging_folder(
     assert [p.name for p in tmp_path.iterdir()] == []
 
 
-@pytest.mark.skipif(not hasattr(os, "fork"), reason="the figure children are forked (POSIX)")
-def test_interrupt_while_waiting_for_the_children_still_stops_them(tmp_path, monkeypatch):
-    """Ctrl-C while the parent waits in ``waitpid`` for a figure child: the child is not forgotten
-    before it is reaped, so the cleanup (``stop``) kills it and no late file appears (the CLI once
-    left ``.o.rotorstab-staging-*`` when SIGINT landed in that wait)."""
+@pytest.mark.skipif(not hasattr(os, "fork"), reason="the figure child is forked (POSIX)")
+def test_failed_write_stops_the_figure_child_before_removing_the_staging_folder(tmp_path):
+    """A writer fails (or Ctrl-C arrives) while the forked figure child is still rendering into the
+    staging folder: the child is stopped first, so it can neither leave a half-removed staging folder
+    nor write late files (CI once found ``.o.rotorstab-staging-*`` left after SIGINT). In a fresh
+    interpreter (:mod:`tests.fresh_process`), so that the child is really forked."""
+    in_a_fresh_process(_failed_write_stops_the_figure_child_before_removing_the_staging_folder, tmp_path)
+
+
+def _interrupt_while_waiting_for_the_children_still_stops_them(tmp_path):
     import signal
 
-    from rotorstab.io.figure_processes import FigureProcesses as _FigureProcess
+    from rotorstab.io.figure_processes import FigureProcesses as _FigureProcess, can_fork
 
-    monkeypatch.delenv("ROTORSTAB_SERIAL_OUTPUT", raising=False)
+    assert can_fork(), "a fresh interpreter with one thread must be able to fork"
 
     def slow(path):
         time.sleep(3.0)
@@ -207,8 +210,7 @@ def test_interrupt_while_waiting_for_the_children_still_stops_them(tmp_path, mon
     background = _FigureProcess([{"a.txt": slow}, {"b.txt": slow}])
     marker = tmp_path / ".figures-started"
     background.start(marker)
-    if not background.pids:
-        pytest.skip("no fork in this process (threads running)")
+    assert len(background.pids) == 2
     pids = list(background.pids.values())
 
     class Alarm(Exception):
@@ -233,3 +235,11 @@ def test_interrupt_while_waiting_for_the_children_still_stops_them(tmp_path, mon
             os.waitpid(pid, 0)                       # reaped
     time.sleep(3.5)
     assert not (tmp_path / "a.txt").exists() and not (tmp_path / "b.txt").exists()
+
+
+@pytest.mark.skipif(not hasattr(os, "fork"), reason="the figure children are forked (POSIX)")
+def test_interrupt_while_waiting_for_the_children_still_stops_them(tmp_path):
+    """Ctrl-C while the parent waits in ``waitpid`` for a figure child: the child is not forgotten
+    before it is reaped, so the cleanup (``stop``) kills it and no late file appears (the CLI once
+    left ``.o.rotorstab-staging-*`` when SIGINT landed in that wait)."""
+    in_a_fresh_process(_interrupt_while_waiting_for_the_children_still_stops_them, tmp_path)
