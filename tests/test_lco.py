@@ -7,6 +7,8 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 import xarray as xr
 
 from rotorstab.io.deck import load_example
@@ -293,3 +295,86 @@ def test_friction_dampers_with_a_damper_out_stuck_pattern_predicted_vs_simulated
     # crossings along the continued branch alternate in kind
     kinds = [c["kind"] for c in study.cycles]
     assert all(a != b for a, b in zip(kinds, kinds[1:])), kinds
+
+
+def _relief_engine():
+    from rotorstab.lco_study import _Engine, _laws
+    from rotorstab.study import as_model
+
+    model = as_model(load_example("hammond-bleed-relief")).damper_out([1])
+    return model, _Engine(model, _laws(model.parameters), "floquet")
+
+
+def test_critical_mode_against_an_independent_integration():
+    """ρ and ω of the critical Floquet mode of one describing-function variant (damper 1 out, 250 rpm,
+    A = 1.5°, ratios and frequencies given) against the same definition evaluated with solve_ivp DOP853
+    (rtol 1e-11) on the variant built as a rotor of its own, sampled at 256 points per revolution:
+    the monodromy's critical eigenvector v, p_i(t) = (Φ(t)v)_i e^{−ηt}, ρ_i = RMS p_i / max RMS, ω_i the
+    dominant harmonic |Im η + kΩ|."""
+    from scipy.integrate import solve_ivp
+
+    from rotorstab.models.simple import SimpleModel
+
+    model, engine = _relief_engine()
+    speed = np.array([250.0 * RPM])
+    amplitude = np.array([np.radians(1.5)])
+    ratios = np.array([[1.0, 0.6, 0.4, 0.6]])
+    frequency = np.array([[9.0, 8.5, 8.0, 8.5]])
+    rho, omega, sigma = engine.critical_modes(speed, amplitude, frequency, ratios, with_growth=True)
+    _, ks, cs = engine.theta(amplitude, frequency, ratios)
+    params = model.parameters
+    blades = tuple(replace(b, lag_spring=b.lag_spring + float(np.ravel(ks[i])[0]),
+                           lag_damper=b.lag_damper + float(np.ravel(cs[i])[0]), **({"damper": None} if hasattr(b, "damper") else {}))
+                   for i, b in enumerate(params.blades))
+    variant = SimpleModel(replace(params, blades=blades))
+    system = variant.rotating_system()
+    lag = [system.coordinates.index(variant.blade_coordinates(i)["lag"]) for i in range(4)]
+    n2 = system.n_states
+    w = float(speed[0])
+    period = 2 * np.pi / w
+
+    def rhs(t, y):
+        return (system.state_matrix(speed, np.array([w * t]))[0, 0] @ y.reshape(n2, n2)).ravel()
+
+    t_eval = np.arange(256) / 256 * period
+    sol = solve_ivp(rhs, (0, period), np.eye(n2).ravel(), method="DOP853", rtol=1e-11, atol=1e-13,
+                    t_eval=np.append(t_eval, period))
+    phis = sol.y.T.reshape(-1, n2, n2)
+    mu, vectors = np.linalg.eig(phis[-1])
+    pick = np.argmax(np.abs(mu))
+    eta = np.log(mu[pick] + 0j) / period
+    p = (phis[:-1][:, lag] @ vectors[:, pick]) * np.exp(-eta * t_eval)[:, None]
+    a = np.sqrt(np.mean(np.abs(p) ** 2, axis=0))
+    k = np.fft.fftfreq(256, 1 / 256)[np.argmax(np.abs(np.fft.fft(p, axis=0)), axis=0)]
+    assert sigma[0] == pytest.approx(eta.real, abs=1e-8)
+    np.testing.assert_allclose(rho[0], a / a.max(), rtol=0, atol=1e-7)
+    np.testing.assert_allclose(omega[0], np.abs(eta.imag + k * w), rtol=1e-9)
+    assert len(set(np.round(rho[0], 3))) > 2                    # the blades really move differently
+
+
+@settings(max_examples=6, deadline=None)
+@given(seed=st.integers(0, 2 ** 16))
+def test_critical_modes_of_a_batch_are_those_of_each_item_alone(seed):
+    """Batching is invisible: the batched critical modes of 5 variants (speeds, amplitudes, ratios and
+    frequencies drawn at random; step counts merged across the batch) equal each variant's computed
+    alone, in any order (1e-8: a merged step count only shrinks the truncation error)."""
+    _, engine = _relief_engine()
+    rng = np.random.default_rng(seed)
+    speed = rng.uniform(120, 400, 5) * RPM
+    amplitude = np.radians(rng.uniform(0.1, 6.0, 5))
+    ratios = rng.uniform(0.05, 1.0, (5, 4))
+    ratios /= ratios.max(axis=1, keepdims=True)
+    frequency = rng.uniform(0.3, 1.2, (5, 4)) * speed[:, None]
+    rho, omega, sigma = engine.critical_modes(speed, amplitude, frequency, ratios, with_growth=True)
+    order = rng.permutation(5)
+    rho_p, omega_p, sigma_p = engine.critical_modes(speed[order], amplitude[order], frequency[order], ratios[order],
+                                                    with_growth=True)
+    np.testing.assert_allclose(rho_p, rho[order], atol=1e-8)
+    np.testing.assert_allclose(omega_p, omega[order], rtol=1e-8)
+    for j in range(5):
+        r, w, g = engine.critical_modes(speed[j:j + 1], amplitude[j:j + 1], frequency[j:j + 1], ratios[j:j + 1],
+                                        with_growth=True)
+        np.testing.assert_allclose(r[0], rho[j], atol=1e-8)
+        np.testing.assert_allclose(w[0], omega[j], rtol=1e-8)
+        assert g[0] == pytest.approx(sigma[j], abs=1e-8)
+    assert np.all(np.isclose(rho.max(axis=1), 1.0)) and np.all((rho > 0) & (rho <= 1 + 1e-12))

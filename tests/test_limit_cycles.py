@@ -126,3 +126,43 @@ def test_one_dof_friction_limit_cycle_closed_form_and_simulation():
         sol = solve_ivp(rhs, (0, 60), [f * closed, 0.0], method="LSODA", rtol=1e-8, atol=1e-10, max_step=0.05)
         ends.append(np.max(np.abs(sol.y[0][sol.t > 50])))
     assert ends[0] < 0.5 * closed and ends[1] > 2 * closed
+
+
+@pytest.mark.parametrize("policy", ["numba", "numpy"])
+def test_family_monodromies_and_samples_match_the_monodromy_of_each_variant(hammond, policy):
+    """The batched monodromy of a diagonal family (springs and dampers added on the lag diagonal, the
+    limit-cycle study's family) with the lag rows sampled at every step, against the project's monodromy
+    of each variant built as a rotor of its own (the blades' lag_spring and lag_damper changed), with the
+    same step count: Φ(2π) and Φ(ψ_j)[lag] to round-off, under both kernels."""
+    from dataclasses import replace
+
+    from rotorstab.analysis import kernels
+    from rotorstab.analysis.monodromy import monodromy
+    from rotorstab.models.simple import SimpleModel
+
+    params = hammond.with_blade(0, lag_damper=0.0)
+    model = SimpleModel(params)
+    system = model.rotating_system()
+    lag = [system.coordinates.index(model.blade_coordinates(i)["lag"]) for i in range(4)]
+    fam = AffineFamily.diagonal(system, stiffness=lag, damping=lag)
+    rng = np.random.default_rng(7)
+    speeds = np.array([12.0, 20.0, 20.0, 27.0, 36.0, 41.0])
+    theta = np.column_stack([rng.uniform(0, 3e4, (6, 4)), rng.uniform(0, 4e3, (6, 4))])
+    theta[2] = 0.0                                               # the base system itself
+    kernels.set_policy(policy)
+    try:
+        phi, error, sampled = fam.monodromies(speeds, theta, rows=lag, check_every=None)
+    finally:
+        kernels.set_policy(None)
+    assert np.isnan(error)
+    assert sorted(np.concatenate([items for items, _ in sampled]).tolist()) == list(range(6))
+    for items, samples in sampled:
+        for item, got in zip(items, samples):
+            variant = replace(params, blades=tuple(
+                replace(bl, lag_spring=bl.lag_spring + theta[item, i], lag_damper=bl.lag_damper + theta[item, 4 + i])
+                for i, bl in enumerate(params.blades)))
+            ref = monodromy(SimpleModel(variant).rotating_system(), speeds[item:item + 1], steps=got.shape[0],
+                            samples=True, check=False, use_symmetry=False, _warn=False)
+            scale = np.abs(ref.monodromy[0]).max()
+            assert np.abs(phi[item] - ref.monodromy[0]).max() < 1e-11 * scale
+            assert np.abs(got - ref.samples[0][:, lag]).max() < 1e-11 * np.abs(ref.samples[0]).max()

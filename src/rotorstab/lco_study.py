@@ -562,41 +562,42 @@ class _Engine:
         system (``amplitude`` None). The frequency is the blade's own motion, so it does not depend on a
         reference (a friction damper's small-amplitude value c + F/v_ε would make any reference rotor
         meaningless)."""
-        from rotorstab.analysis.monodromy import monodromy
-
-        base = self.family.base
         lag = np.array([kind_index[1] for kind_index in self.family.increments[len(self.laws):]])
         rotor_speed = np.atleast_1d(np.asarray(rotor_speed, dtype=float))
-        n_b = len(self.laws)
-        rho = np.full((rotor_speed.size, n_b), np.nan)
-        omega = np.full((rotor_speed.size, n_b), np.nan)
-        sigma = np.full(rotor_speed.size, np.nan)
+        m, n_b = rotor_speed.size, len(self.laws)
+        rho = np.full((m, n_b), np.nan)
+        omega = np.full((m, n_b), np.nan)
+        sigma = np.full(m, np.nan)
         if amplitude is None:
-            systems = [base] * rotor_speed.size
+            theta = np.zeros((m, self.family.size))
         else:
             _, ks, cs = self.theta(np.atleast_1d(amplitude), frequency, ratios)
-            ks = np.column_stack([np.broadcast_to(k, rotor_speed.size) for k in ks])
-            cs = np.column_stack([np.broadcast_to(c, rotor_speed.size) for c in cs])
-            systems = [_with_lag_increments(base, lag, ks[j], cs[j]) for j in range(rotor_speed.size)]
-        for j, system in enumerate(systems):
-            # one speed per call: the step count is the system's own (samples need one count per call)
-            res = monodromy(system, rotor_speed[j:j + 1], samples=True, check=False, _warn=False)
-            mu, vectors = np.linalg.eig(res.monodromy[0])
-            pick = int(np.argmax(np.abs(mu)))
-            if not (np.isfinite(mu[pick]) and abs(mu[pick]) > 0):
+            theta = np.column_stack([np.broadcast_to(k, m) for k in ks] + [np.broadcast_to(c, m) for c in cs])
+        # one batched monodromy (no step doubling: the growth of the chosen system is checked), the lag
+        # rows sampled at every step
+        phi, _, sampled = self.family.monodromies(rotor_speed, theta, rows=lag, check_every=None)
+        for items, samples in sampled:                                          # (L, S, N, 2n) per step count
+            ok = np.all(np.isfinite(phi[items]), axis=(1, 2)) & np.all(np.isfinite(samples), axis=(1, 2, 3))
+            items, samples = items[ok], samples[ok]
+            if items.size == 0:
                 continue
-            v = vectors[:, pick]
-            samples = res.samples[0]                                           # (S, 2n, 2n)
-            count, period = samples.shape[0], res.period[0]
-            eta = np.log(mu[pick] + 0j) / period
-            t = np.arange(count) / count * period
-            p = (samples[:, lag, :] @ v) * np.exp(-eta * t)[:, None]          # (S, N), periodic part
-            a = np.sqrt(np.mean(np.abs(p) ** 2, axis=0))
-            rho[j] = a / np.max(a)
+            mu, vectors = np.linalg.eig(phi[items])
+            pick = np.argmax(np.abs(mu), axis=1)
+            top = mu[np.arange(items.size), pick]
+            good = np.isfinite(top) & (np.abs(top) > 0)
+            items, samples, top = items[good], samples[good], top[good]
+            v = vectors[np.flatnonzero(good), :, pick[good]]                    # (L, 2n)
+            count = samples.shape[1]
+            period = 2.0 * np.pi / rotor_speed[items]
+            eta = np.log(top + 0j) / period
+            t = np.arange(count)[None, :] / count * period[:, None]              # (L, S)
+            p = (samples @ v[:, None, :, None])[..., 0] * np.exp(-eta[:, None] * t)[..., None]   # (L, S, N)
+            amp = np.sqrt(np.mean(np.abs(p) ** 2, axis=1))
+            rho[items] = amp / np.max(amp, axis=1, keepdims=True)
             harmonic = np.fft.fftfreq(count, 1.0 / count)                      # k of each coefficient
-            k = harmonic[np.argmax(np.abs(np.fft.fft(p, axis=0)), axis=0)]
-            omega[j] = np.abs(eta.imag + k * rotor_speed[j])
-            sigma[j] = eta.real
+            k = harmonic[np.argmax(np.abs(np.fft.fft(p, axis=1)), axis=1)]      # (L, N)
+            omega[items] = np.abs(eta.imag[:, None] + k * rotor_speed[items, None])
+            sigma[items] = eta.real
         if with_growth:
             return rho, omega, sigma
         return rho, omega
@@ -651,23 +652,6 @@ class _Engine:
 def _same_laws(laws) -> bool:
     """True when every blade has the same law (the cyclic-mode amplitude is common to all blades)."""
     return all(law == laws[0][0] for law, _ in laws)
-
-
-def _with_lag_increments(system, lag, stiffness, damping):
-    """The rotating system with Δk_i, Δc_i added on the lag diagonal (the describing-function variant)."""
-    from dataclasses import replace as dc_replace
-
-    lag = np.asarray(lag)
-    base = system.matrices_fn
-
-    def matrices_fn(rotor_speed, psi):
-        M, C, K = (np.array(a, dtype=float) for a in system.matrices(rotor_speed, psi))
-        C[..., lag, lag] += damping
-        K[..., lag, lag] += stiffness
-        return M, C, K
-
-    del base
-    return dc_replace(system, matrices_fn=matrices_fn, polynomial_fn=None, symmetry=None)
 
 
 def _fixed_point_ratios(engine, crossings, rotor_speed, reference, passes, refine, ratios, w_at, iterations,

@@ -510,7 +510,6 @@ def integrate_numpy(table, offset, speeds, steps, span, a, b, sample_offset, sam
     """
     n = table.shape[2]
     s = b.shape[0]
-    store = samples.shape[0] > 0
     pt = table.shape[1]
     groups = {}
     for i, key in enumerate(zip(steps.tolist(), offset.tolist())):
@@ -520,30 +519,103 @@ def integrate_numpy(table, offset, speeds, steps, span, a, b, sample_offset, sam
         om = speeds[lanes]
         inv = 1.0 / om
         weights = inv[:, None] * om[:, None] ** np.arange(pt)[None, :]          # (L, p): Ω^(j−1)
-        h = span / k_steps
-        # the tables of step j for these lanes, Σ_p w_p T_p, as one GEMM (L, p) @ (p, s·n·2n) per step
-        nodes = np.moveaxis(table[base:base + k_steps * s], 1, 0).reshape(pt, k_steps, s * n * 2 * n)
-        L = lanes.size
-        scale = inv[:, None, None]
-        phi = np.broadcast_to(np.eye(2 * n), (L, 2 * n, 2 * n)).copy()
-        F = np.empty((s, L, 2 * n, 2 * n))
-        rows = F.reshape(s, -1)                     # each stage's slopes as one row: the blends are GEMVs
-        blend = h * a
-        final = h * b
-        for j in range(k_steps):
-            if store:
-                samples[sample_offset[lanes] + j] = phi
-            kc = (weights @ nodes[:, j]).reshape(L, s, n, 2 * n)
-            for st in range(s):
-                if st:
-                    Y = (blend[st, :st] @ rows[:st]).reshape(L, 2 * n, 2 * n)
-                    Y += phi
-                else:
-                    Y = phi
-                np.multiply(Y[:, n:], scale, out=F[st, :, :n])
-                np.matmul(kc[:, st], Y, out=F[st, :, n:])
-            phi += (final @ rows).reshape(L, 2 * n, 2 * n)
-        out[lanes] = phi
+        nodes = np.moveaxis(table[base:base + k_steps * s], 1, 0).reshape(pt, k_steps, s, n, 2 * n)
+        out[lanes] = _numpy_lanes(nodes, weights, inv, k_steps, span, a, b, samples, sample_offset[lanes])
+
+
+def _numpy_lanes(nodes, weights, inv, k_steps, span, a, b, samples, sample_offset):
+    """Φ(span/Ω) of L lanes of one step count, in batched numpy; lane l's kernel matrix at a node is
+    Σ_r weights[l, r] nodes[r, step, stage] (already divided by Ω_l), and ``inv`` (L,) is 1/Ω_l.
+
+    nodes (R, k_steps, s, n, 2n); samples as the kernel's (lane l's Φ(t_j) to ``samples[sample_offset[l] + j]``
+    when it is not empty). Returns (L, 2n, 2n).
+    """
+    R, _, s, n, n2 = nodes.shape
+    nodes = nodes.reshape(R, k_steps, s * n * n2)
+    store = samples.shape[0] > 0
+    L = inv.size
+    h = span / k_steps
+    scale = inv[:, None, None]
+    phi = np.broadcast_to(np.eye(n2), (L, n2, n2)).copy()
+    F = np.empty((s, L, n2, n2))
+    rows = F.reshape(s, -1)                     # each stage's slopes as one row: the blends are GEMVs
+    blend = h * a
+    final = h * b
+    for j in range(k_steps):
+        if store:
+            samples[sample_offset + j] = phi
+        # the tables of step j for these lanes, Σ_r w_r T_r, as one GEMM (L, R) @ (R, s·n·2n) per step
+        kc = (weights @ nodes[:, j]).reshape(L, s, n, n2)
+        for st in range(s):
+            if st:
+                Y = (blend[st, :st] @ rows[:st]).reshape(L, n2, n2)
+                Y += phi
+            else:
+                Y = phi
+            np.multiply(Y[:, n:], scale, out=F[st, :, :n])
+            np.matmul(kc[:, st], Y, out=F[st, :, n:])
+        phi += (final @ rows).reshape(L, n2, n2)
+    return phi
+
+
+#: Bytes of lane tables :func:`integrate_blend` builds at once for the numba kernel.
+BLEND_MEMORY = 16 * 2 ** 20
+
+
+def integrate_blend(basis, weights, speeds, steps, span, a, b, samples, out) -> None:
+    """Lanes of one step count whose tables are blends of one basis (a family of systems).
+
+    Lane l's table at node k (the kernel's ``−[M⁻¹K | M⁻¹C]`` at Ω_l, before its division by Ω_l) is
+    Σ_r weights[l, r] basis[r, k]. The numba kernel gets each lane's table (one GEMM per chunk of
+    :data:`BLEND_MEMORY` bytes); the numpy scheme (:func:`use_numpy_kernel`) blends them step by step,
+    all lanes together.
+
+    Parameters
+    ----------
+    basis : (R, steps·s, n, 2n), nodes in step-major, stage-minor order over ``span``
+    weights : (L, R)
+    speeds : (L,) rad/s; steps : int
+    samples : (L·steps, 2n, 2n) or empty: lane l's Φ at the start of step j to ``samples[l·steps + j]``
+    out : (L, 2n, 2n) receives Φ(span/Ω)
+
+    Examples
+    --------
+    q̈ + ω² q = 0 as the blend ω² = 1·3 + 1·1 of two stiffness terms; Φ(2π) at Ω = 1 is a rotation by 4π:
+
+    >>> from rotorstab.analysis.monodromy import tableau
+    >>> a, b, c, _ = tableau("rk8")
+    >>> basis = np.zeros((2, 32 * b.size, 1, 2)); basis[0, ..., 0] = -3.0; basis[1, ..., 0] = -1.0
+    >>> out = np.empty((1, 2, 2))
+    >>> integrate_blend(basis, np.ones((1, 2)), np.array([1.0]), 32, 2 * np.pi, a, b, np.empty((0, 2, 2)), out)
+    >>> bool(np.allclose(out[0], np.eye(2), atol=1e-7))
+    True
+    """
+    global _numpy_seconds
+    R, nodes, n, n2 = basis.shape
+    L, s = speeds.size, b.shape[0]
+    steps = int(steps)
+    a = np.ascontiguousarray(a, dtype=float)
+    b = np.ascontiguousarray(b, dtype=float)
+    if use_numpy_kernel(kernel_work(np.full(L, steps), s, n)):
+        import time
+
+        start = time.process_time()
+        inv = 1.0 / speeds
+        out[...] = _numpy_lanes(basis.reshape(R, steps, s, n, n2), weights * inv[:, None], inv, steps, span,
+                                a, b, samples, np.arange(L) * steps)
+        _numpy_seconds += time.process_time() - start
+        return
+    flat = basis.reshape(R, -1)
+    chunk = min(L, max(1, int(BLEND_MEMORY // flat[0].nbytes)))
+    table = np.empty((chunk, nodes, 1, n, n2))
+    for lo in range(0, L, chunk):
+        hi = min(L, lo + chunk)
+        lanes = hi - lo
+        np.matmul(weights[lo:hi], flat, out=table[:lanes].reshape(lanes, -1))
+        integrate(table[:lanes].reshape(lanes * nodes, 1, n, n2), np.arange(lanes) * nodes, speeds[lo:hi],
+                  np.full(lanes, steps), span, a, b, np.arange(lanes) * steps,
+                  samples[lo * steps:hi * steps] if samples.shape[0] else samples, out[lo:hi])
+
 
 if __name__ == "__main__":  # python -m rotorstab.analysis.kernels: compile (or load) the kernel now
     ensure_compiled()

@@ -16,19 +16,25 @@ This module knows nothing of rotors. It works with
   with M independent of θ. Each (rotor speed, θ) pair of a batch is one
   variant; :meth:`AffineFamily.growth` returns max Re λ and the least-damped
   exponent for the whole batch at once — one batched ``eigvals`` for
-  time-invariant families (the MBC eigen sweep), a batched monodromy in a
-  numba kernel for periodic ones (Floquet).
+  time-invariant families (the MBC eigen sweep), a batched monodromy for
+  periodic ones (Floquet), and :meth:`AffineFamily.monodromies` the monodromy
+  matrices themselves with chosen rows of Φ(ψ) sampled at every step.
 
 The batched monodromy is the fixed-step explicit RK8 (DOP853 tableau) of
-:mod:`rotorstab.analysis.monodromy`, written in ψ with M⁻¹K_p, M⁻¹C_p tabulated
-once per step count; the parameter terms enter through their non-zero columns
-only (an element acting on one coordinate adds one column). Steps per period
-follow the same phase rule, with the spectral radius bounded by that of the
-base system plus the norm of the parameter terms.
+:mod:`rotorstab.analysis.monodromy`, run by its kernel
+(:func:`rotorstab.analysis.kernels.integrate_blend`): each variant's table
+−M⁻¹[K | C] at the stage nodes is a blend of one basis per step count (the base
+system's M⁻¹K_p, M⁻¹C_p by power of Ω, and the non-zero columns of the parameter
+terms — an element acting on one coordinate adds one column), kept between
+calls. Steps per period follow the same phase rule, with the spectral radius
+bounded by that of the base system plus the norm of the parameter terms; the
+step counts of a batch are merged where one larger count costs less
+(:func:`rotorstab.analysis.monodromy.merge_bands_by_cost`).
 """
 
 from __future__ import annotations
 
+from collections import OrderedDict
 from dataclasses import dataclass
 from typing import Callable, Optional
 
@@ -37,10 +43,6 @@ import numpy as np
 from rotorstab.analysis.system import LinearPeriodicSystem
 from rotorstab.errors import NumericalError
 
-try:
-    import numba
-except ImportError:  # pragma: no cover
-    numba = None
 
 
 # -- zero crossings ------------------------------------------------------------------------------
@@ -392,65 +394,161 @@ class AffineFamily:
             D[j, :, :, :, 0] = inverse[:, :, :, i]
         return np.ascontiguousarray(T0), np.ascontiguousarray(D), cols
 
+    def _scales(self, speeds):
+        """ρ(A₀) (spectral radius of the base at ψ = 0) and ‖dA_j‖₂ (P,) at the unique ``speeds``,
+        remembered per speed set (a study asks for the same speeds at every amplitude)."""
+        from rotorstab.analysis.monodromy import _spectral_scale
+
+        memo = self.__dict__.setdefault("_scale_memo", OrderedDict())
+        key = speeds.tobytes()
+        if key not in memo:
+            _, deltas = self._unit_state_deltas(speeds, np.zeros(1))
+            memo[key] = (_spectral_scale(self.base, speeds),
+                         [np.linalg.norm(delta, ord=2, axis=(1, 2)) for delta in deltas])
+            if len(memo) > 256:
+                memo.popitem(last=False)
+        memo.move_to_end(key)
+        return memo[key]
+
     def _steps(self, rotor_speed, theta, scheme="rk8"):
-        from rotorstab.analysis.monodromy import _STEP_PHASE, _spectral_scale
+        from rotorstab.analysis.monodromy import _STEP_PHASE
 
         speeds, inverse = np.unique(rotor_speed, return_inverse=True)
-        rho = _spectral_scale(self.base, speeds)[inverse]
-        psi0 = np.zeros(1)
-        _, deltas = self._unit_state_deltas(speeds, psi0)
-        for j, delta in enumerate(deltas):
-            dA = np.linalg.norm(delta, ord=2, axis=(1, 2))
+        rho, norms = self._scales(speeds)
+        rho = rho[inverse]
+        for j, dA in enumerate(norms):
             rho = rho + np.abs(theta[:, j]) * dA[inverse]
         phase = (rho / rotor_speed + 1.0) * 2.0 * np.pi
         steps = np.ceil(phase / _STEP_PHASE[scheme])
         quantum = np.where(steps > 64, 8, 4)
         return np.maximum(8, np.ceil(steps / quantum) * quantum).astype(int)
 
-    def _floquet_exponents(self, rotor_speed, theta, check_every: int = 97):
-        from rotorstab.analysis.monodromy import tableau
+    def monodromies(self, rotor_speed, theta, rows=None, check_every: Optional[int] = 97):
+        """Φ(2π) of each variant (Ω_b, θ_b) of a periodic family, by one batched kernel per step count.
 
+        Parameters
+        ----------
+        rotor_speed : (B,) rad/s, > 0
+        theta : (B, P)
+        rows : state rows to sample, optional: Φ(ψ_j)[rows] at the start of every step,
+            ψ_j = 2πj/K (j = 0 … K − 1, K the variant's step count)
+        check_every : the step-doubling check at every ``check_every``-th variant (one per speed group
+            for families without ``polynomial_fn``); None: no check (the estimate is NaN)
+
+        Returns
+        -------
+        phi : (B, 2n, 2n)
+        step_error : float, the largest step-doubling estimate ‖Φ_K − Φ_{K/2}‖/((2⁸ − 1)‖Φ_K‖)
+        samples : list of (items, (L, K, r, 2n) array) per step count K (empty without ``rows``)
+
+        Examples
+        --------
+        One oscillator q̈ + 4q = 0 (rows: q): Φ(ψ)[q] = (cos 2ψ, sin 2ψ / 2).
+
+        >>> def mats(speed, psi):
+        ...     shape = (speed.size, psi.size, 1, 1)
+        ...     return np.ones(shape), np.zeros(shape), 4.0 * np.ones(shape)
+        >>> fam = AffineFamily.diagonal(LinearPeriodicSystem(("q",), mats), damping=[0])
+        >>> phi, _, [(items, q)] = fam.monodromies(np.array([1.0]), np.zeros((1, 1)), rows=[0], check_every=None)
+        >>> K = q.shape[1]; psi = 2 * np.pi * np.arange(K) / K
+        >>> bool(np.allclose(q[0, :, 0, 0], np.cos(2 * psi), atol=1e-9)), bool(np.allclose(phi[0], np.eye(2)))
+        (True, True)
+        """
+        from rotorstab.analysis.monodromy import merge_bands_by_cost, tableau
+
+        rotor_speed = np.asarray(rotor_speed, dtype=float)
+        theta = np.asarray(theta, dtype=float).reshape(rotor_speed.size, self.size)
         if np.any(~(rotor_speed > 0)):
             raise ValueError("periodic families need rotor speeds > 0")
-        a, b, c, order = tableau("rk8")
+        order = tableau("rk8")[3]
         steps = self._steps(rotor_speed, theta)
+        polynomial = self.base.polynomial_fn is not None
+        if polynomial:
+            steps = merge_bands_by_cost(steps, *self.BAND_COST)
         if steps.max() > 20000:
             raise NumericalError(f"a variant needs {steps.max()} steps per period (stiff parameters); "
                                  "reduce the amplitude range or the damper's stiffness")
         n2 = 2 * self.base.n_dof
+        rows = np.asarray([] if rows is None else rows, dtype=np.int64)
         phi = np.empty((rotor_speed.size, n2, n2))
-        error = 0.0
+        error = 0.0 if check_every else np.nan
         sample = np.zeros(rotor_speed.size, dtype=bool)
-        sample[::check_every] = True
-        polynomial = self.base.polynomial_fn is not None
         groups = ([(k, None) for k in np.unique(steps)] if polynomial else
                   sorted({(int(k), float(w)) for k, w in zip(steps, rotor_speed)}))
-        if not polynomial:
+        if check_every and polynomial:
+            sample[::check_every] = True
+        elif check_every:
             # one table per speed: the step-doubling sample is taken per speed group
-            sample[:] = False
             seen = set()
             for i, w in enumerate(rotor_speed.tolist()):
                 if w not in seen and len(seen) % check_every == 0:
                     sample[i] = True
                 seen.add(w)
+        sampled = []
         for k, speed in groups:
             idx = np.flatnonzero((steps == k) & (True if speed is None else rotor_speed == speed))
             for count, items in ((int(k), idx), (int(k) // 2, idx[sample[idx]])):
                 if items.size == 0:
                     continue
-                h = 2.0 * np.pi / count
-                nodes = (np.arange(count)[:, None] * h + c[None, :] * h).ravel()
-                T0, D, cols = self._tables(nodes, speed)
-                out = np.empty((items.size, n2, n2))
-                _family_kernel(T0, D, cols, rotor_speed[items], np.ascontiguousarray(theta[items]), h, a, b,
-                               count, out)
-                if count == int(k):
+                full_count = count == int(k)
+                out, store = self._integrate(count, speed, rotor_speed[items], theta[items],
+                                             rows if full_count else rows[:0])
+                if full_count:
                     phi[items] = out
                     full = out
+                    if rows.size:
+                        sampled.append((items, store))
                 else:
                     ref = full[sample[idx]]
                     err = np.linalg.norm(ref - out, axis=(1, 2)) / np.linalg.norm(ref, axis=(1, 2))
                     error = max(error, float(np.max(err)) / (2.0 ** order - 1.0))
+        return phi, error, sampled
+
+    #: (per step, fixed) cost of one more step count in a batch, in lane-steps of the kernel
+    #: (:func:`~rotorstab.analysis.monodromy.merge_bands_by_cost`): its tables read once per step, and the
+    #: call; measured on the limit-cycle study of ``hammond-elastomeric`` (benchmarks/bench_limit_cycles.py).
+    BAND_COST = (4.0, 100.0)
+    #: Bytes of tables kept between calls (the step counts of a study recur at every amplitude).
+    TABLE_MEMORY = 128 * 2 ** 20
+
+    def _memo_tables(self, count, speed):
+        """:func:`_table_basis` of :meth:`_tables` at the stage nodes of ``count`` steps over 2π (and
+        ``speed``), kept in a least-recently-used memo of :attr:`TABLE_MEMORY` bytes."""
+        from rotorstab.analysis.monodromy import tableau
+
+        memo = self.__dict__.setdefault("_table_memo", OrderedDict())
+        key = (count, speed)
+        if key in memo:
+            memo.move_to_end(key)
+            return memo[key]
+        c = tableau("rk8")[2]
+        h = 2.0 * np.pi / count
+        basis = _table_basis(*self._tables((np.arange(count)[:, None] * h + c[None, :] * h).ravel(), speed))
+        if basis[0].nbytes <= self.TABLE_MEMORY:
+            memo[key] = basis
+            while sum(v[0].nbytes for v in memo.values()) > self.TABLE_MEMORY:
+                memo.popitem(last=False)
+        return basis
+
+    def _integrate(self, count, speed, speeds, theta, rows):
+        """Φ(2π) (L, 2n, 2n) of L variants with ``count`` steps, and Φ(ψ_j)[rows] (L, count, r, 2n): each
+        variant's table −M⁻¹[K | C](ψ, Ω_b; θ_b) is a blend of the family's basis (:func:`_table_basis`),
+        integrated by :func:`rotorstab.analysis.kernels.integrate_blend`."""
+        from rotorstab.analysis import kernels
+        from rotorstab.analysis.monodromy import tableau
+
+        a, b = tableau("rk8")[:2]
+        basis, which, power = self._memo_tables(count, speed)
+        L, n2 = speeds.size, 2 * self.base.n_dof
+        weights = speeds[:, None] ** power[None, :] * np.where(which < 0, 1.0, theta[:, which])
+        out = np.empty((L, n2, n2))
+        samples = np.empty((L * count if rows.size else 0, n2, n2))
+        kernels.integrate_blend(basis, weights, speeds, count, 2.0 * np.pi, a, b, samples, out)
+        return out, samples.reshape(L, count, n2, n2)[:, :, rows] if rows.size else np.empty((L, count, 0, n2))
+
+    def _floquet_exponents(self, rotor_speed, theta, check_every: int = 97):
+        phi, error, _ = self.monodromies(rotor_speed, theta, check_every=check_every)
+        n2 = phi.shape[-1]
         mu = np.full((rotor_speed.size, n2), np.nan + 0j)
         ok = np.all(np.isfinite(phi), axis=(1, 2))
         if ok.any():
@@ -480,108 +578,35 @@ def _least_damped(values: np.ndarray):
     return np.where(bad, np.nan, top), np.where(bad, np.nan + 0j, least)
 
 
-#: Variants advanced together in the kernel's innermost (SIMD) loop.
-_BLOCK = 8
+def _table_basis(T0, D, cols):
+    """The kernel tables of a family as a basis: each variant's table −M⁻¹[K | C](ψ, Ω; θ) at the nodes
+    is Σ_r w_r B_r with w_r = Ω^power[r] (``which[r]`` = −1) or θ_which[r] Ω^power[r]; all-zero terms are
+    left out (a diagonal family's parameter columns have only Ω⁰ terms).
 
+    T0 (p, K, n, 2n) = M⁻¹[K_p | C_p] at the K nodes, D (P, p, K, n, w) the parameter columns ``cols``
+    (P, w) (−1 pads). Returns B (R, K, n, 2n), which (R,), power (R,).
 
-def _family_kernel_py(T0, D, cols, speeds, theta, h, a, b, steps, out):
-    """Φ(2π) of dx/dψ = A(ψ; Ω_b, θ_b) x / Ω_b for each variant b (explicit RK, fixed step).
-
-    T0 : (p, K, n, 2n) M⁻¹[K_p | C_p] at the stage nodes; D : (P, p, K, n, w) parameter columns,
-    cols : (P, w) their column indices (−1 pads); theta : (m, P). The parallel loop runs over
-    blocks of ``_BLOCK`` variants, the innermost loop over the variants of a block.
+    >>> T0 = np.arange(8.0).reshape(1, 1, 2, 4); D = np.ones((1, 1, 1, 2, 1))
+    >>> B, which, power = _table_basis(T0, D, np.array([[3]]))
+    >>> which.tolist(), power.tolist(), B[1, 0].tolist()
+    ([-1, 0], [0, 0], [[0.0, 0.0, 0.0, -1.0], [0.0, 0.0, 0.0, -1.0]])
     """
-    m = speeds.shape[0]
-    pp, _, n, n2 = T0.shape
-    s = b.shape[0]
-    P, width = cols.shape
-    B = _BLOCK
-    n_blocks = (m + B - 1) // B
-    for blk in _prange(n_blocks):
-        i0 = blk * B
-        om = np.empty(B)
-        th = np.empty((P, B))
-        for u in range(B):
-            k = min(i0 + u, m - 1)
-            om[u] = speeds[k]
-            for j in range(P):
-                th[j, u] = theta[k, j]
-        inv = 1.0 / om
-        pw = np.empty((pp, B))
-        for u in range(B):
-            w = inv[u]
-            for p in range(pp):
-                pw[p, u] = w
-                w *= om[u]
-        phi = np.zeros((n2, n2, B))
-        for r in range(n2):
-            for u in range(B):
-                phi[r, r, u] = 1.0
-        F = np.zeros((s, n2, n2, B))
-        Y = np.zeros((n2, n2, B))
-        G = np.zeros((n, n2, B))
-        for step in range(steps):
-            for st in range(s):
-                for r in range(n2):
-                    for c in range(n2):
-                        for u in range(B):
-                            Y[r, c, u] = phi[r, c, u]
-                for l in range(st):
-                    coef = h * a[st, l]
-                    if coef != 0.0:
-                        for r in range(n2):
-                            for c in range(n2):
-                                for u in range(B):
-                                    Y[r, c, u] += coef * F[l, r, c, u]
-                node = step * s + st
-                for r in range(n):
-                    for c in range(n2):
-                        for u in range(B):
-                            G[r, c, u] = 0.0
-                        for p in range(pp):
-                            t = T0[p, node, r, c]
-                            if t != 0.0:
-                                for u in range(B):
-                                    G[r, c, u] += pw[p, u] * t
-                for j in range(P):
-                    for q in range(width):
-                        col = cols[j, q]
-                        if col < 0:
-                            break
-                        for r in range(n):
-                            for p in range(pp):
-                                d = D[j, p, node, r, q]
-                                if d != 0.0:
-                                    for u in range(B):
-                                        G[r, col, u] += th[j, u] * pw[p, u] * d
-                for r in range(n):
-                    for c in range(n2):
-                        for u in range(B):
-                            F[st, r, c, u] = Y[n + r, c, u] * inv[u]
-                for r in range(n):
-                    for c in range(n2):
-                        for u in range(B):
-                            F[st, n + r, c, u] = 0.0
-                    for q in range(n2):
-                        for c in range(n2):
-                            for u in range(B):
-                                F[st, n + r, c, u] -= G[r, q, u] * Y[q, c, u]
-            for st in range(s):
-                coef = h * b[st]
-                if coef != 0.0:
-                    for r in range(n2):
-                        for c in range(n2):
-                            for u in range(B):
-                                phi[r, c, u] += coef * F[st, r, c, u]
-        for u in range(min(B, m - i0)):
-            for r in range(n2):
-                for c in range(n2):
-                    out[i0 + u, r, c] = phi[r, c, u]
-
-
-if numba is not None:
-    _prange = numba.prange
-    _family_kernel = numba.njit(parallel=True, cache=True, fastmath={"reassoc", "contract"})(_family_kernel_py)
-else:  # pragma: no cover
-    _prange = range
-    _family_kernel = _family_kernel_py
+    p, nodes, n, n2 = T0.shape
+    terms, which, power = [], [], []
+    for q in range(p):
+        if np.any(T0[q]) or q == 0:
+            terms.append(-T0[q])
+            which.append(-1)
+            power.append(q)
+    for j in range(cols.shape[0]):
+        for q in range(p):
+            term = np.zeros((nodes, n, n2))
+            for w, col in enumerate(cols[j]):
+                if col < 0:
+                    break
+                term[..., col] = -D[j, q, ..., w]
+            if np.any(term):
+                terms.append(term)
+                which.append(j)
+                power.append(q)
+    return np.ascontiguousarray(terms), np.array(which, dtype=np.int64), np.array(power)
