@@ -378,3 +378,46 @@ def test_critical_modes_of_a_batch_are_those_of_each_item_alone(seed):
         np.testing.assert_allclose(w[0], omega[j], rtol=1e-8)
         assert g[0] == pytest.approx(sigma[j], abs=1e-8)
     assert np.all(np.isclose(rho.max(axis=1), 1.0)) and np.all((rho > 0) & (rho <= 1 + 1e-12))
+
+
+def test_family_steps_are_enough_and_a_bad_variant_is_unknown(monkeypatch):
+    """The batched monodromy takes each variant's steps from its own frozen A(ψ = 0) (not the bound
+    ρ(A₀) + Σ|θ_j|‖dA_j‖, up to 3.4× larger for the elastomer's negative increments): doubling every step
+    count changes σ by < 1e-9 1/s over the elastomeric example's amplitudes and speeds, and the
+    step-doubling estimate is below the monodromy's tolerance. A variant with a non-finite parameter is NaN (unknown), not stable,
+    and leaves the others unchanged."""
+    from rotorstab.analysis.limit_cycles import AffineFamily
+    from rotorstab.analysis.monodromy import STEP_TOLERANCE
+    from rotorstab.lco_study import _Engine, _laws
+    from rotorstab.study import as_model
+
+    model = as_model(load_example("hammond-elastomeric")).damper_out([1])
+    engine = _Engine(model, _laws(model.parameters), "floquet")
+    speed = np.tile(np.array([120.0, 250.0, 400.0]) * RPM, 4)
+    amplitude = np.repeat(np.radians([0.05, 0.5, 2.0, 8.0]), 3)
+    got = engine.growth(speed, amplitude, 0.3 * speed)
+    assert got.step_error < STEP_TOLERANCE
+    _, ks, cs = engine.theta(amplitude, 0.3 * speed)
+    theta = np.column_stack([np.broadcast_to(k, speed.size) for k in ks] + [np.broadcast_to(c, speed.size) for c in cs])
+    steps = AffineFamily._steps
+    monkeypatch.setattr(AffineFamily, "_steps", lambda self, w, t, scheme="rk8": 2 * steps(self, w, t, scheme))
+    fine = engine.family.growth(speed, theta)
+    np.testing.assert_allclose(got.max_real_part, fine.max_real_part, rtol=0, atol=1e-9)
+    monkeypatch.undo()
+    theta[4, 2] = np.nan
+    bad = engine.family.growth(speed, theta)
+    assert np.isnan(bad.max_real_part[4])
+    np.testing.assert_allclose(np.delete(bad.max_real_part, 4), np.delete(got.max_real_part, 4), rtol=0, atol=1e-12)
+
+
+@pytest.mark.parametrize("error, warns", [(1e-12, False), (1e-6, True), (float("nan"), True)])
+def test_study_step_error_warns_when_large_or_failed(error, warns):
+    import warnings
+
+    from rotorstab.errors import AccuracyWarning
+    from rotorstab.lco_study import _warn_step_error
+
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        _warn_step_error(error)
+    assert any(issubclass(w.category, AccuracyWarning) for w in caught) == warns

@@ -50,8 +50,8 @@ from typing import Optional, Sequence
 import numpy as np
 import xarray as xr
 
-from rotorstab.analysis.limit_cycles import AffineFamily, find_limit_cycles
-from rotorstab.errors import InputError
+from rotorstab.analysis.limit_cycles import AffineFamily, find_limit_cycles, worst_error
+from rotorstab.errors import AccuracyWarning, InputError
 from rotorstab.models.dampers import blade_law, supports_dampers  # noqa: F401  (supports_dampers re-exported)
 from rotorstab.units import rad_per_s_to_rpm, rotor_speed_value, rotor_speeds, si_values
 
@@ -333,6 +333,7 @@ def limit_cycle_analysis(model, rotor_speed, amplitudes, method: str = "auto",
             col = np.array([c.column for c in crossings])
             _, w_at, change_at = engine.harmonic_balance(amp, rotor_speed[col], reference[col], passes)
             cycles = [_cycle(rotor_speed, c, w) for c, w in zip(crossings, w_at)]
+    _warn_step_error(engine.step_error)
     ds = xr.Dataset(
         {"growth": (("amplitude", "rotor_speed"), growth, {"units": "1/s"}),
          "lag_frequency": (("amplitude", "rotor_speed"), freq, {"units": "rad/s"}),
@@ -349,6 +350,19 @@ def limit_cycle_analysis(model, rotor_speed, amplitudes, method: str = "auto",
                "step_error_max": engine.step_error, "blade_count": n_blades,
                "dampers": json.dumps([law.kind for law, _ in laws])})
     return LimitCycleStudy(ds, cycles)
+
+
+def _warn_step_error(step_error: float) -> None:
+    """An :class:`~rotorstab.errors.AccuracyWarning` when the step-doubling estimate of the study's batched
+    monodromies exceeds the monodromy's tolerance, or failed (NaN)."""
+    from rotorstab.analysis.monodromy import STEP_TOLERANCE
+
+    if not step_error <= STEP_TOLERANCE:
+        import warnings
+
+        warnings.warn(f"limit-cycle study: step-doubling error of the batched monodromy {step_error:.2g} "
+                      f"(tolerance {STEP_TOLERANCE:g}); the growth rates may be inaccurate", AccuracyWarning,
+                      stacklevel=3)
 
 
 def _cycle(rotor_speed, c, w) -> dict:
@@ -610,7 +624,7 @@ class _Engine:
         else:
             theta = np.column_stack([np.broadcast_to(k, count) for k in ks] + [np.broadcast_to(c, count) for c in cs])
         g = self.family.growth(rotor_speed, theta)
-        self.step_error = max(self.step_error, g.step_error)
+        self.step_error = worst_error(self.step_error, g.step_error)
         return g
 
     def rotating_frequency(self, rotor_speed, least, reference):

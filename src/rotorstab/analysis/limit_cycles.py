@@ -27,8 +27,7 @@ The batched monodromy is the fixed-step explicit RK8 (DOP853 tableau) of
 system's M⁻¹K_p, M⁻¹C_p by power of Ω, and the non-zero columns of the parameter
 terms — an element acting on one coordinate adds one column), kept between
 calls. Steps per period follow the same phase rule, with the spectral radius
-bounded by that of the base system plus the norm of the parameter terms; the
-step counts of a batch are merged where one larger count costs less
+of each variant's frozen A(ψ = 0); the step counts of a batch are merged where one larger count costs less
 (:func:`rotorstab.analysis.monodromy.merge_bands_by_cost`).
 """
 
@@ -394,34 +393,39 @@ class AffineFamily:
             D[j, :, :, :, 0] = inverse[:, :, :, i]
         return np.ascontiguousarray(T0), np.ascontiguousarray(D), cols
 
-    def _scales(self, speeds):
-        """ρ(A₀) (spectral radius of the base at ψ = 0) and ‖dA_j‖₂ (P,) at the unique ``speeds``,
+    def _frozen(self, speeds):
+        """A₀ (m, 2n, 2n) of the base at ψ = 0 and the parameter terms dA_j at the unique ``speeds``,
         remembered per speed set (a study asks for the same speeds at every amplitude)."""
-        from rotorstab.analysis.monodromy import _spectral_scale
-
-        memo = self.__dict__.setdefault("_scale_memo", OrderedDict())
+        memo = self.__dict__.setdefault("_frozen_memo", OrderedDict())
         key = speeds.tobytes()
         if key not in memo:
-            _, deltas = self._unit_state_deltas(speeds, np.zeros(1))
-            memo[key] = (_spectral_scale(self.base, speeds),
-                         [np.linalg.norm(delta, ord=2, axis=(1, 2)) for delta in deltas])
-            if len(memo) > 256:
+            memo[key] = self._unit_state_deltas(speeds, np.zeros(1))
+            if len(memo) > 64:
                 memo.popitem(last=False)
         memo.move_to_end(key)
         return memo[key]
 
     def _steps(self, rotor_speed, theta, scheme="rk8"):
+        """Steps per period of each variant: the phase rule of
+        :func:`~rotorstab.analysis.monodromy.default_steps` with the spectral radius of the variant's own
+        frozen A(ψ = 0; Ω_b, θ_b) (as the monodromy takes it for any system); −1 where it is not finite."""
         from rotorstab.analysis.monodromy import _STEP_PHASE
 
         speeds, inverse = np.unique(rotor_speed, return_inverse=True)
-        rho, norms = self._scales(speeds)
-        rho = rho[inverse]
-        for j, dA in enumerate(norms):
-            rho = rho + np.abs(theta[:, j]) * dA[inverse]
+        A0, deltas = self._frozen(speeds)
+        A = A0[inverse]
+        for j, dA in enumerate(deltas):
+            A = A + theta[:, j, None, None] * dA[inverse]
+        ok = np.all(np.isfinite(A), axis=(1, 2))
+        rho = np.full(rotor_speed.size, np.nan)
+        if ok.any():
+            rho[ok] = np.max(np.abs(np.linalg.eigvals(A[ok])), axis=1)
         phase = (rho / rotor_speed + 1.0) * 2.0 * np.pi
-        steps = np.ceil(phase / _STEP_PHASE[scheme])
-        quantum = np.where(steps > 64, 8, 4)
-        return np.maximum(8, np.ceil(steps / quantum) * quantum).astype(int)
+        with np.errstate(invalid="ignore"):
+            steps = np.ceil(phase / _STEP_PHASE[scheme])
+            quantum = np.where(steps > 64, 8, 4)
+            steps = np.maximum(8, np.ceil(steps / quantum) * quantum)
+        return np.where(np.isfinite(steps), steps, -1).astype(int)
 
     def monodromies(self, rotor_speed, theta, rows=None, check_every: Optional[int] = 97):
         """Φ(2π) of each variant (Ω_b, θ_b) of a periodic family, by one batched kernel per step count.
@@ -462,6 +466,9 @@ class AffineFamily:
             raise ValueError("periodic families need rotor speeds > 0")
         order = tableau("rk8")[3]
         steps = self._steps(rotor_speed, theta)
+        bad = steps < 0                                  # a non-finite variant: integrated as the base, NaN
+        steps[bad] = 8
+        theta = np.where(bad[:, None], 0.0, theta)
         polynomial = self.base.polynomial_fn is not None
         if polynomial:
             steps = merge_bands_by_cost(steps, *self.BAND_COST)
@@ -501,7 +508,8 @@ class AffineFamily:
                 else:
                     ref = full[sample[idx]]
                     err = np.linalg.norm(ref - out, axis=(1, 2)) / np.linalg.norm(ref, axis=(1, 2))
-                    error = max(error, float(np.max(err)) / (2.0 ** order - 1.0))
+                    error = worst_error(error, float(np.max(err)) / (2.0 ** order - 1.0))
+        phi[bad] = np.nan
         return phi, error, sampled
 
     #: (per step, fixed) cost of one more step count in a batch, in lane-steps of the kernel
@@ -557,6 +565,17 @@ class AffineFamily:
             exponents = np.log(mu) * (rotor_speed[:, None] / (2.0 * np.pi))
         exponents = np.where(np.isfinite(exponents), exponents, np.where(mu == 0, -np.inf + 0j, np.nan))
         return exponents, error
+
+
+def worst_error(*errors: float) -> float:
+    """The largest of accuracy estimates, NaN if any is NaN (an estimate that failed is never hidden by
+    ``max``, which keeps its first argument against a NaN).
+
+    >>> worst_error(0.0, 1e-12), worst_error(0.0, float("nan"), 1e-12)
+    (1e-12, nan)
+    """
+    values = np.asarray(errors, dtype=float)
+    return float("nan") if np.any(np.isnan(values)) else float(np.max(values, initial=0.0))
 
 
 def _least_damped(values: np.ndarray):
