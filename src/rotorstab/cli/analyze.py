@@ -183,6 +183,21 @@ def _print_summary(console, summary: dict, paths) -> None:
     console.print("wrote: " + ", ".join(str(p) for p in paths))
 
 
+def _cycle_span(cycles) -> str:
+    """Where a kind of limit cycle lies: its speeds and amplitudes, one value when there is one.
+
+    >>> _cycle_span([{"rotor_speed_rpm": 250.0, "amplitude_deg": 1.57}])
+    '250.0 rpm, 1.57 deg lag'
+    >>> _cycle_span([{"rotor_speed_rpm": s, "amplitude_deg": a} for s, a in ((300.0, 2.0), (260.0, 0.5), (300.0, 4.0))])
+    '2 speeds, 260.0–300.0 rpm, 0.5–4 deg lag'
+    """
+    speeds = sorted({c["rotor_speed_rpm"] for c in cycles})
+    lo = min(c["amplitude_deg"] for c in cycles)
+    hi = max(c["amplitude_deg"] for c in cycles)
+    where = f"{speeds[0]:.1f} rpm" if len(speeds) == 1 else f"{len(speeds)} speeds, {speeds[0]:.1f}–{speeds[-1]:.1f} rpm"
+    return where + (f", {lo:.3g} deg lag" if f"{lo:.3g}" == f"{hi:.3g}" else f", {lo:.3g}–{hi:.3g} deg lag")
+
+
 def _limit_cycle_rows(table, lco) -> None:
     if lco is None:
         return
@@ -190,11 +205,7 @@ def _limit_cycle_rows(table, lco) -> None:
     for kind in ("stable", "unstable"):
         pts = [c for c in cycles if c["kind"] == kind]
         if pts:
-            lo = min(pts, key=lambda c: c["amplitude_deg"])
-            hi = max(pts, key=lambda c: c["amplitude_deg"])
-            table.add_row(f"{kind} limit cycles",
-                          f"{len(pts)} speeds, {pts[0]['rotor_speed_rpm']:.1f}–{pts[-1]['rotor_speed_rpm']:.1f} rpm, "
-                          f"{lo['amplitude_deg']:.3g}–{hi['amplitude_deg']:.3g} deg lag")
+            table.add_row(f"{kind} limit cycles", _cycle_span(pts))
     if not cycles:
         table.add_row("limit cycles", f"none between {lco['amplitude_deg']['start']:.3g} and "
                       f"{lco['amplitude_deg']['stop']:.3g} deg")
