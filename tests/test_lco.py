@@ -421,3 +421,27 @@ def test_study_step_error_warns_when_large_or_failed(error, warns):
         warnings.simplefilter("always")
         _warn_step_error(error)
     assert any(issubclass(w.category, AccuracyWarning) for w in caught) == warns
+
+
+def test_a_switch_of_the_critical_mode_is_not_bridged_to_a_false_crossing(tmp_path):
+    """Eight blades with elastomeric dampers, damper 1 out, 300 rpm: between 1.73° and 2.03° the critical
+    mode switches (σ jumps from −0.09 to +0.70 1/s, the ratios from the undamped blade alone to all blades
+    moving). The bridge's connecting branch never reaches σ = 0 there (it ended at σ = −0.093 1/s, 0.18°,
+    with a 'ratio' of 3.0, and at 0.04–0.08° in a 13-speed sweep, whichever eigenvector the symmetric pair
+    gave); the cycle must stay where the grid's σ changes sign, with ratios ≤ 1."""
+    from rotorstab.io.reader import example_path, load_deck
+    from rotorstab.lco_study import default_amplitudes
+
+    text = example_path("hammond-elastomeric").read_text().replace("blade_count = 4", "blade_count = 8")
+    text = text.replace("[rotor.damper]", "damper_inoperative = [1]\n\n[rotor.damper]")
+    path = tmp_path / "eight.toml"
+    path.write_text(text)
+    amplitudes = default_amplitudes()
+    study = limit_cycle_analysis(load_deck(path), np.array([300.0 * RPM]), amplitudes)
+    growth = study.dataset["growth"].values[:, 0]
+    k = int(np.flatnonzero((growth[:-1] < 0) & (growth[1:] > 0))[0])
+    assert growth[k] < -0.05 and growth[k + 1] > 0.5                       # the jump
+    (cycle,) = study.cycles
+    assert cycle["kind"] == "unstable"
+    assert amplitudes[k] * (1 - 1e-9) <= cycle["amplitude_rad"] <= amplitudes[k + 1]
+    assert max(cycle["blade_amplitude_ratio"]) <= 1 + 1e-12

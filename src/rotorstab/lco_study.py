@@ -65,6 +65,8 @@ RATIO_TOLERANCE = 2e-3
 #: A blade ratio changing by more than this factor between two amplitudes of the sweep is a jump of the
 #: ratio branch (a fold), bridged by :meth:`_Continuation.bridge`.
 BRIDGE_JUMP = 2.0
+#: A bridged crossing is accepted when |σ| there is below this fraction of |σ| across the jump.
+BRIDGE_TOLERANCE = 1e-3
 
 #: Default amplitude axis when a deck's damper is nonlinear and none is given: 0.02°–10°, geometric.
 DEFAULT_AMPLITUDES_DEG = (0.02, 10.0, 40)
@@ -432,7 +434,10 @@ class _Continuation:
         from sticking), or None when there is no jump. The fixed points between the two sides are
         followed with the ratio ρ_j of the blade that jumps most as the parameter (p geometric from the
         lower to the upper side; A solved for R_j(A) = p by secant in log A, the other ratios relaxed),
-        and σ = 0 is found on that connecting branch. Returns (A, ρ, ω) or None."""
+        and σ = 0 is found on that connecting branch. Returns (A, ρ, ω), or None when there is no jump or
+        the connecting branch gives no consistent crossing (|σ| at the result above ``BRIDGE_TOLERANCE``
+        times the σ across the jump, or a ratio above 1: the blade taken as the reference is no longer
+        the one that moves most); the grid's crossing then stands."""
         k = int(np.clip(np.searchsorted(self.amplitudes, crossing.amplitude) - 1, 0, self.amplitudes.size - 2))
         col = crossing.column
         lo, hi = self.rho[k, col], self.rho[k + 1, col]
@@ -482,6 +487,11 @@ class _Continuation:
                     else:
                         b = trial
                 best = a if abs(a[0]) <= abs(b[0]) else b
+                jump = max(abs(previous[0]), abs(current[0]))
+                if not (abs(best[0]) <= BRIDGE_TOLERANCE * jump and np.max(best[2]) <= 1.0 + RATIO_TOLERANCE):
+                    # σ did not reach 0 on the connecting branch, or another blade outgrew the reference one:
+                    # not a fold of one pattern (e.g. a switch of the critical mode); keep the grid's crossing
+                    return None
                 return best[1], best[2], best[3]
             previous = current
         return None
