@@ -451,9 +451,10 @@ def test_an_unconverged_bridge_is_not_reported_predicted_vs_simulated():
     """Bleed-and-relief dampers, damper 1 out, 210 rpm: the ratio branch jumps between 0.78° and 0.92°, where
     σ falls through zero (a stable cycle), and the bridge's connecting branch does not reach σ = 0 (it ended
     at σ = −0.012 1/s, against ±0.01 across the jump, at 1.03° alone and at 0.75° in a 31-speed sweep). The
-    grid's crossing stands, and it is the one a long nonlinear simulation (LSODA, 80 s) settles to: blade 1
-    at 0.862° predicted against 0.824° simulated (4.5 %; the 0.754° the unconverged bridge gave is 8.5 % off),
-    blades 2 and 4 within 3 %; the same 8 % as the 200 rpm case."""
+    grid's crossing stands, and it is the one a long nonlinear simulation settles to (LSODA, 50 s from blade 1
+    at 0.9°; 80 s from 0.3° gives the same 0.824°): blade 1 at 0.862° predicted against 0.823° simulated
+    (4.5 %; the 0.754° the unconverged bridge gave is 8.4 % off), blades 2 and 4 within 3 %; the same 8 % as
+    the 200 rpm case."""
     from rotorstab.damper_simulation import simulate_dampers
     from rotorstab.study import as_model
 
@@ -463,7 +464,7 @@ def test_an_unconverged_bridge_is_not_reported_predicted_vs_simulated():
     (stable,) = [c for c in study.cycles if c["kind"] == "stable"]
     assert np.radians(0.7811) <= stable["amplitude_rad"] <= np.radians(0.9161)
     predicted = np.radians(np.array(stable["blade_amplitude_deg"]))
-    sim = simulate_dampers(as_model(deck).damper_out([1]), speed, 80.0, lag_amplitude=np.radians(0.3),
+    sim = simulate_dampers(as_model(deck).damper_out([1]), speed, 50.0, lag_amplitude=np.radians(0.9),
                            points_per_revolution=32)
     assert sim.outcome == "limit cycle"
     error = np.abs(sim.lag_amplitude - predicted) / predicted

@@ -514,7 +514,8 @@ class AffineFamily:
 
     #: (per step, fixed) cost of one more step count in a batch, in lane-steps of the kernel
     #: (:func:`~rotorstab.analysis.monodromy.merge_bands_by_cost`): its tables read once per step, and the
-    #: call; measured on the limit-cycle study of ``hammond-elastomeric`` (benchmarks/bench_limit_cycles.py).
+    #: call. Measured on the limit-cycle study of ``hammond-elastomeric`` (damper 1 out, 11 speeds, 4 interleaved
+    #: rounds): 7.9 s CPU without merging, 6.5–6.6 s anywhere from (2, 50) to (16, 400).
     BAND_COST = (4.0, 100.0)
     #: Bytes of tables kept between calls (the step counts of a study recur at every amplitude).
     TABLE_MEMORY = 128 * 2 ** 20
