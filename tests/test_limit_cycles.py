@@ -166,3 +166,25 @@ def test_family_monodromies_and_samples_match_the_monodromy_of_each_variant(hamm
             scale = np.abs(ref.monodromy[0]).max()
             assert np.abs(phi[item] - ref.monodromy[0]).max() < 1e-11 * scale
             assert np.abs(got - ref.samples[0][:, lag]).max() < 1e-11 * np.abs(ref.samples[0]).max()
+
+
+def test_family_samples_in_chunks_are_the_samples_at_once(hammond, monkeypatch):
+    """The kernel samples all of Φ(ψ_j); the family integrates its variants in chunks of SAMPLE_MEMORY bytes of
+    samples and keeps only the rows asked for. One variant per chunk gives what one chunk for all gives."""
+    from rotorstab.models.simple import SimpleModel
+
+    model = SimpleModel(hammond.with_blade(0, lag_damper=0.0))
+    system = model.rotating_system()
+    lag = [system.coordinates.index(model.blade_coordinates(i)["lag"]) for i in range(4)]
+    fam = AffineFamily.diagonal(system, stiffness=lag, damping=lag)
+    rng = np.random.default_rng(11)
+    speeds = rng.uniform(15.0, 40.0, 7)
+    theta = np.column_stack([rng.uniform(0, 3e4, (7, 4)), rng.uniform(0, 4e3, (7, 4))])
+    phi, _, sampled = fam.monodromies(speeds, theta, rows=lag, check_every=None)
+    monkeypatch.setattr(AffineFamily, "SAMPLE_MEMORY", 1)
+    phi_1, _, sampled_1 = fam.monodromies(speeds, theta, rows=lag, check_every=None)
+    np.testing.assert_allclose(phi_1, phi, rtol=0, atol=1e-13 * np.abs(phi).max())
+    assert [items.tolist() for items, _ in sampled_1] == [items.tolist() for items, _ in sampled]
+    for (_, got), (_, ref) in zip(sampled_1, sampled):
+        assert got.shape == ref.shape and got.shape[2] == 4
+        np.testing.assert_allclose(got, ref, rtol=0, atol=1e-13 * np.abs(ref).max())

@@ -519,6 +519,8 @@ class AffineFamily:
     BAND_COST = (4.0, 100.0)
     #: Bytes of tables kept between calls (the step counts of a study recur at every amplitude).
     TABLE_MEMORY = 128 * 2 ** 20
+    #: Bytes of full Φ(ψ_j) samples held at once when rows are sampled (variants are integrated in chunks).
+    SAMPLE_MEMORY = 64 * 2 ** 20
 
     def _memo_tables(self, count, speed):
         """:func:`_table_basis` of :meth:`_tables` at the stage nodes of ``count`` steps over 2π (and
@@ -551,9 +553,17 @@ class AffineFamily:
         L, n2 = speeds.size, 2 * self.base.n_dof
         weights = speeds[:, None] ** power[None, :] * np.where(which < 0, 1.0, theta[:, which])
         out = np.empty((L, n2, n2))
-        samples = np.empty((L * count if rows.size else 0, n2, n2))
-        kernels.integrate_blend(basis, weights, speeds, count, 2.0 * np.pi, a, b, samples, out)
-        return out, samples.reshape(L, count, n2, n2)[:, :, rows] if rows.size else np.empty((L, count, 0, n2))
+        store = np.empty((L, count, rows.size, n2))
+        # the kernel samples all of Φ: at most SAMPLE_MEMORY bytes of it at a time, of which only ``rows`` is kept
+        chunk = max(1, int(self.SAMPLE_MEMORY // (count * n2 * n2 * 8))) if rows.size else L
+        for lo in range(0, L, chunk):
+            part = slice(lo, min(L, lo + chunk))
+            lanes = speeds[part].size
+            samples = np.empty((lanes * count if rows.size else 0, n2, n2))
+            kernels.integrate_blend(basis, weights[part], speeds[part], count, 2.0 * np.pi, a, b, samples, out[part])
+            if rows.size:
+                store[part] = samples.reshape(lanes, count, n2, n2)[:, :, rows]
+        return out, store
 
     def _floquet_exponents(self, rotor_speed, theta, check_every: int = 97):
         phi, error, _ = self.monodromies(rotor_speed, theta, check_every=check_every)
