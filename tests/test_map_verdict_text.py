@@ -41,9 +41,11 @@ def non_monotonic():
 def test_the_map_is_not_monotonic_and_the_time_simulation_agrees(non_monotonic):
     assert non_monotonic["verdict"].values.tolist() == ["pass", "fail"]
     assert np.isnan(non_monotonic.attrs["minimum_stable_value"])
+    # 30 s of simulation: the fitted rates equal those of 60 s to 1 % (-0.2310 against -0.2309 1/s at
+    # c = 4745, 0.0449 against 0.0452 1/s at c = 20000), and cost half as much
     for c, grows in ((4745.0, False), (20000.0, True)):
         model = as_model(_two_bladed(c)).damper_out([1])
-        sim = run_simulation(model, rpm_to_rad_per_s(250.0), 60.0)
+        sim = run_simulation(model, rpm_to_rad_per_s(250.0), 30.0)
         assert (sim.fit.rate > 0) is grows, (c, sim.fit.rate)
 
 
