@@ -3,9 +3,10 @@
 Each check runs in a fresh interpreter and lists the modules loaded. The budget
 in ``benchmarks/bench_cold_start.py`` (cold analyze < 1.5 s CPU, import < 0.5 s)
 rests on these: xarray + pandas (with the dask.array xarray imports) cost about
-0.8 s, numba 0.5 s, sympy seconds. (scipy.optimize and scipy.sparse are used where
-they are needed, by an analysis that refines a boundary or assigns labels, and are not
-held to this budget.)
+0.8 s, numba 0.5 s, sympy seconds. scipy.optimize (0.75 s with the scipy.linalg,
+sparse, special and spatial it imports) is not loaded by an analysis: the two functions
+of it that a sweep uses, brentq and linear_sum_assignment, are loaded alone
+(:mod:`rotorstab.analysis.scipy_parts`).
 """
 
 from __future__ import annotations
@@ -43,6 +44,20 @@ def test_mbc_analysis_and_its_summary_load_no_heavy_dependency(lag_damper):
                      f"assert bool(r.unstable_ranges()) == ({lag_damper!r} is not None)\n"
                      "r.eigenvalues; r.least_damped(); r.verdict()")
     assert not loaded & set(HEAVY), sorted(loaded & set(HEAVY))
+
+
+def test_a_floquet_sweep_with_refined_unstable_ranges_loads_no_scipy_optimize():
+    """The CLI's default run: a Floquet sweep (numpy scheme, as the front end runs it) whose unstable
+    range is refined by brentq and whose branches need assignments; the verdict and the least-damped
+    mode as the CLI prints them."""
+    loaded = _loaded("import numpy as np, rotorstab as rs\n"
+                     "from rotorstab.analysis import kernels; kernels.set_policy('numpy')\n"
+                     "r = rs.analyze(rs.load_example('hammond'), damper_out=[1])\n"
+                     "ranges = r.unstable_ranges()\n"
+                     "assert len(ranges) == 1 and 209 < ranges[0][0] < 212, ranges   # rpm\n"
+                     "r.least_damped(); r.verdict()")
+    assert not loaded & {"scipy.optimize", "scipy.linalg", "scipy.sparse", "numba", *HEAVY}, \
+        sorted(loaded & {"scipy.optimize", "scipy.linalg", "scipy.sparse", "numba", *HEAVY})
 
 
 def test_results_dataset_is_built_on_first_use():

@@ -1,9 +1,9 @@
 """One-to-one assignment of modes to branches: a certificate first, scipy when it fails.
 
 :func:`scipy.optimize.linear_sum_assignment` solves the assignment (the Hungarian
-algorithm; Kuhn 1955, Crouse 2016). ``scipy.optimize`` cannot be imported in part
-(its ``__init__`` loads every solver, ~0.3–0.45 s), and most assignments a sweep
-asks for need no solver: when each row's cheapest column is a different column,
+algorithm; Kuhn 1955, Crouse 2016), loaded without the rest of ``scipy.optimize``
+(:mod:`rotorstab.analysis.scipy_parts`). Most assignments a sweep asks for need no
+solver: when each row's cheapest column is a different column,
 that permutation costs the sum of the row minima, a lower bound on every
 assignment, so it is optimal; a strict runner-up in every row makes it the only
 optimum. :func:`certified_argmin` checks that certificate (batched over steps).
@@ -107,6 +107,6 @@ def min_cost_assignment(cost) -> tuple[np.ndarray, np.ndarray]:
         best, ok = certified_assignment(cost[None])
         if ok[0]:
             return np.arange(cost.shape[0]), best[0]
-    from scipy.optimize import linear_sum_assignment   # only where the certificate fails
+    from rotorstab.analysis.scipy_parts import linear_sum_assignment   # only where the certificate fails
 
     return linear_sum_assignment(cost)

@@ -127,7 +127,7 @@ def _unmatched(before, after):
     (complex modes that vanished, and that appeared, between two rows)."""
     if before.size == after.size:
         return [], []
-    from scipy.optimize import linear_sum_assignment
+    from rotorstab.analysis.scipy_parts import linear_sum_assignment
 
     cost = np.abs(before[:, None] - after[None, :])
     r, c = linear_sum_assignment(cost)

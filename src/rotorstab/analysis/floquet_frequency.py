@@ -570,7 +570,7 @@ def _pair_columns(lam, pair, rep):
         out[kept] = reported[np.argsort(now)[np.searchsorted(np.sort(now), was[kept])]]
         free = np.flatnonzero(~kept)
         if free.size:
-            from scipy.optimize import linear_sum_assignment
+            from rotorstab.analysis.scipy_parts import linear_sum_assignment   # scipy's, without scipy.optimize
 
             left = reported[~np.isin(now, was)]
             prev_lam = lam[t - 1, prev[free]]

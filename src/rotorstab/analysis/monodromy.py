@@ -75,27 +75,12 @@ def _dop853_coefficients():
     """scipy's DOP853 coefficient module (Hairer's coefficients, ``scipy/integrate/_ivp``).
 
     The module needs only numpy, but importing it through ``scipy.integrate`` costs
-    ~0.5 s of CPU (the whole of scipy.integrate and what it imports) on every run.
-    So the file is executed on its own when scipy.integrate is not loaded yet; the
-    coefficients are scipy's either way.
+    ~0.5 s of CPU (the whole of scipy.integrate and what it imports) on every run,
+    so it is loaded alone (:func:`~rotorstab.analysis.scipy_parts.scipy_module`).
     """
-    import importlib.util
-    import sys
-    from pathlib import Path
+    from rotorstab.analysis.scipy_parts import scipy_module
 
-    name = "scipy.integrate._ivp.dop853_coefficients"
-    if name not in sys.modules:
-        import scipy
-
-        path = Path(scipy.__file__).parent / "integrate" / "_ivp" / "dop853_coefficients.py"
-        spec = importlib.util.spec_from_file_location("rotorstab._scipy_dop853_coefficients", path)
-        if spec is not None and spec.loader is not None and path.is_file():
-            module = importlib.util.module_from_spec(spec)
-            spec.loader.exec_module(module)
-            return module
-    import importlib
-
-    return importlib.import_module(name)
+    return scipy_module("scipy.integrate._ivp.dop853_coefficients")
 
 
 @lru_cache(maxsize=None)

@@ -177,7 +177,7 @@ def instability_ranges(rotor_speed, max_real_part, evaluate: Optional[Callable[[
     def boundary(i):  # sign change between i and i + 1
         a, b = rotor_speed[i], rotor_speed[i + 1]
         if evaluate is not None:
-            from scipy.optimize import brentq      # only where a boundary is refined
+            from rotorstab.analysis.scipy_parts import brentq      # only where a boundary is refined
 
             try:
                 return float(brentq(lambda w: evaluate(w) - threshold, a, b, xtol=xtol))

@@ -143,7 +143,7 @@ def track_modes(eigenvalues: np.ndarray, shapes: np.ndarray | None = None, shape
             if ok[0]:
                 pairing[p] = best[0]
         if not certified[p]:
-            from scipy.optimize import linear_sum_assignment   # only for uncertified steps (0.3 s import)
+            from rotorstab.analysis.scipy_parts import linear_sum_assignment   # scipy's, without scipy.optimize
 
             branches = order_before(p)
             rows, cols = linear_sum_assignment(cost[p][branches])          # rows: tracked branches at j − 1

@@ -70,7 +70,7 @@ def coalescence_speed(params: SimpleModelParameters, direction: str = "x") -> fl
     for _ in range(60):
         hi *= 2.0
         if f(hi) > 0:
-            from scipy.optimize import brentq
+            from rotorstab.analysis.scipy_parts import brentq
 
             return float(brentq(f, 1e-9 * omega_s + 1e-12, hi)) if f(1e-9 * omega_s + 1e-12) < 0 else float("nan")
     return float("nan")
