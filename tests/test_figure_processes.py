@@ -29,6 +29,13 @@ def pid_writer(name, delay=0.0):
     return {name: write}
 
 
+def modules_writer(name, probes):
+    """A recipe factory: ``name`` gets which of ``probes`` the writing process had imported."""
+    def write(path):
+        path.write_text(json.dumps([m in sys.modules for m in probes]))
+    return {name: write}
+
+
 def failing_in_children(name, parent):
     """Fails in any process but ``parent``: the parent's re-render succeeds."""
     def write(path):
@@ -62,6 +69,40 @@ def _a_warm_child_renders_its_group(tmp_path):
 
 def test_a_warm_child_renders_its_group(tmp_path):
     in_a_fresh_process(_a_warm_child_renders_its_group, tmp_path)
+
+
+def _each_child_imports_its_own_modules(tmp_path):
+    assert can_fork(), "a fresh interpreter with one thread must be able to fork"
+    probes = ("colorsys", "wave", "xarray")
+    assert not any(m in sys.modules for m in probes)
+    with WarmProcesses(3, modules=(("colorsys",), ("wave", "xarray"))) as warm:
+        background = FigureProcesses([(modules_writer, n, probes) for n in ("a.json", "b.json", "c.json")],
+                                     warm=warm)
+        write_folder(tmp_path / "o", {".start": background.start, ".done": background.finish},
+                     before_cleanup=background.stop)
+    seen = [json.loads((tmp_path / "o" / n).read_text()) for n in ("a.json", "b.json", "c.json")]
+    assert seen == [[True, False, False], [False, True, True], [False, True, True]]   # the last for the rest
+    assert not any(m in sys.modules for m in probes)           # nothing imported here
+
+
+def test_each_child_imports_its_own_modules(tmp_path):
+    """The analysis's figure child needs no xarray or pandas (~0.7 s): each child imports its own list."""
+    in_a_fresh_process(_each_child_imports_its_own_modules, tmp_path)
+
+
+def test_the_coleman_and_damping_figures_need_no_xarray():
+    """The first analysis child imports no xarray: its figures must be drawn from the plain arrays."""
+    from rotorstab.io.figure_processes import ANALYSIS_MODULES
+
+    assert "xarray" not in ANALYSIS_MODULES[0] and "xarray" in ANALYSIS_MODULES[1]
+    probe = ("import sys, tempfile, rotorstab as rs; from rotorstab.analysis import kernels; kernels.set_policy('numpy')\n"
+             "from rotorstab.io.outputs import analysis_figures\n"
+             "r = rs.analyze(rs.load_example('hammond'), rotor_speed=[20.0, 26.0, 32.0], method='floquet')\n"
+             "folder = __import__('pathlib').Path(tempfile.mkdtemp())\n"
+             "[write(folder / name) for name, write in analysis_figures(r, 'png').items()]\n"
+             "print(sorted(p.name for p in folder.iterdir()), 'xarray' in sys.modules, 'pandas' in sys.modules)")
+    out = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, check=True).stdout
+    assert out.split() == ["['coleman.png',", "'damping.png']", "False", "False"], out
 
 
 def _an_earlier_child_is_not_held_up_by_a_later_one(tmp_path):

@@ -510,7 +510,7 @@ class ModalResults:
             ax.axvspan(low, high, color="red", alpha=0.12, lw=0)
 
     def _markers(self, ax):
-        for i, (name, rpm) in enumerate(json.loads(self.dataset.attrs.get("markers_rpm", "{}")).items()):
+        for i, (name, rpm) in enumerate(json.loads(self.attrs.get("markers_rpm", "{}")).items()):
             if rpm is not None and np.isfinite(rpm) and self.rotor_speed_rpm[0] <= rpm <= self.rotor_speed_rpm[-1]:
                 ax.axvline(rpm, color="k", ls=":", lw=1)
                 ax.annotate(name, (rpm, 0.98 - 0.06 * i), xycoords=("data", "axes fraction"),
@@ -525,12 +525,12 @@ class ModalResults:
         fig, ax = _axes(ax)
         rpm = self.rotor_speed_rpm
         self._plot_branches(ax, self.frequency_hz, break_jumps=True)
-        if "reference_frequency" in self.dataset:
-            ref = self.dataset["reference_frequency"]
-            for line in ref["reference_line"].values:
-                ax.plot(rpm, ref.sel(reference_line=line).values / (2 * np.pi), "--", color="0.5", lw=0.9)
+        if self.has_variable("reference_frequency"):     # plain arrays: the figures need no xarray (~0.6 s)
+            ref = self.values("reference_frequency")      # (rotor_speed, reference_line), rad/s
+            for line in range(ref.shape[1]):
+                ax.plot(rpm, ref[:, line] / (2 * np.pi), "--", color="0.5", lw=0.9)
             ax.plot([], [], "--", color="0.5", lw=0.9, label="uncoupled")
-        participation = self.dataset["participation"].values
+        participation = self.values("participation")
         if np.any(participation < 0.9):
             # mark ambiguous frequencies, at most ~60 marks per branch so the lines stay visible
             low = participation < 0.9
@@ -553,12 +553,12 @@ class ModalResults:
         """Modal damping against rotor speed: ``real_part`` (1/s) or ``damping_ratio``."""
         fig, ax = _axes(ax)
         rpm = self.rotor_speed_rpm
-        values = self.dataset["real_part"].values if quantity == "real_part" else self.damping_ratio
+        values = self.values("real_part") if quantity == "real_part" else self.damping_ratio
         self._plot_branches(ax, values)
         ax.axhline(0.0, color="k", lw=0.8)
         self._shade_unstable(ax)
         self._markers(ax)
-        notes = json.loads(self.dataset.attrs.get("notes", "[]"))
+        notes = json.loads(self.attrs.get("notes", "[]"))
         if notes:
             ax.text(0.01, 0.02, "\n".join(notes), transform=ax.transAxes, fontsize=7, va="bottom")
         ax.set_xlabel("rotor speed [rpm]")

@@ -44,10 +44,10 @@ def register(app: typer.Typer) -> None:
         from rotorstab.requirements import Requirement, check_range, exit_status
 
         requirement = Requirement.parse(operating_range, min_damping_ratio, min_decay_rate)
-        from rotorstab.io.figure_processes import WarmProcesses
+        from rotorstab.io.figure_processes import ANALYSIS_MODULES, WarmProcesses
 
         # two figure children, forked now: their matplotlib/xarray imports overlap the deck and the analysis
-        with WarmProcesses(2) as warm:
+        with WarmProcesses(2, modules=ANALYSIS_MODULES) as warm:
             with warnings.catch_warnings(record=True) as odd:
                 warnings.simplefilter("always", PlausibilityWarning)
                 loaded = load_deck_or_example(deck, example)

@@ -29,6 +29,13 @@ from pathlib import Path
 #: (without pyplot), xarray and pandas (``results.nc``, ``modes.csv``) and the plots.
 PLOTTING_MODULES = ("matplotlib.figure", "matplotlib.backends.backend_agg", "matplotlib.collections",
                     "matplotlib.layout_engine", "xarray", "pandas", "rotorstab.results", "rotorstab.mode_shapes")
+#: The imports of the two children of an analysis (:func:`rotorstab.io.outputs.write_analysis`, in the
+#: order of its groups): the Coleman and damping figures need matplotlib only (they read the plain
+#: arrays); the mode shape, ``results.nc`` and ``modes.csv`` need xarray and pandas too. Each child
+#: imports what its group uses: xarray and pandas cost ~0.7 s of CPU, on a machine whose two cores the
+#: parent and both children share.
+ANALYSIS_MODULES = (tuple(m for m in PLOTTING_MODULES if m not in ("xarray", "pandas", "rotorstab.mode_shapes")),
+                    PLOTTING_MODULES)
 
 
 #: The niceness a warm child adds while it imports (and keeps, as an unprivileged process must): the
@@ -78,7 +85,10 @@ class WarmProcesses:
 
     def __init__(self, count: int = 2, modules=PLOTTING_MODULES):
         self.count = count
-        self.modules = tuple(modules)
+        # one tuple of module names for every child, or one tuple per child (child k: modules[k], in the
+        # order the groups are sent; the last tuple for any further child)
+        modules = tuple(modules)
+        self.modules = modules if modules and not isinstance(modules[0], str) else (modules,)
         self.children: list[tuple[int, int]] = []        # (pid, write end of its pipe), not yet sent
 
     @property
@@ -100,7 +110,7 @@ class WarmProcesses:
                     os.close(write)
                     for _, earlier in self.children:          # else an earlier child would never see
                         os.close(earlier)                     # the end of its group: this one holds it open
-                    _warm_child(read, self.modules)
+                    _warm_child(read, self.modules[min(len(self.children), len(self.modules) - 1)])
                 os.close(read)
                 self.children.append((pid, write))
         return self
