@@ -363,3 +363,20 @@ def test_a_short_run_starts_its_background_compile_when_it_exits(monkeypatch):
     monkeypatch.setattr(kernels, "_numpy_seconds", kernels.LONG_RUN_SECONDS + 1.0)
     assert kernels.use_numpy_kernel(1.0)
     assert len(started) == 2 and len(registered) == 1
+
+
+def test_a_nan_accuracy_estimate_warns():
+    """A NaN step-doubling or Liouville estimate is a failed check: it warns, and names the speed
+    (``nan > tolerance`` is False, so a plain comparison would pass it silently)."""
+    import warnings as _warnings
+
+    from rotorstab.analysis.monodromy import _warn_accuracy
+
+    speeds = np.array([10.0, 20.0, 30.0])
+    fine = np.array([1e-12, 1e-12, 1e-12])
+    with _warnings.catch_warnings():
+        _warnings.simplefilter("error", AccuracyWarning)
+        _warn_accuracy(speeds, fine, fine, 1e-6, 1e-8)                     # all within tolerance: silent
+    for liouville, step in ((fine, np.array([1e-12, np.nan, 1e-12])), (np.array([np.nan, 1e-12, 1e-12]), fine)):
+        with pytest.warns(AccuracyWarning, match="1 of 3"):
+            _warn_accuracy(speeds, liouville, step, 1e-6, 1e-8)

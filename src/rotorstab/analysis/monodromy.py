@@ -618,8 +618,8 @@ def _full_period_samples(flat, sample_offset, steps, segments, symmetry, Q):
 
 
 def _warn_accuracy(rotor_speed, liouville, step_error, liouville_tolerance, step_tolerance):
-    bad_l = liouville > liouville_tolerance
-    bad_s = step_error > step_tolerance
+    bad_l = ~(liouville <= liouville_tolerance)          # a NaN estimate is a failed check, not a pass
+    bad_s = ~(step_error <= step_tolerance)
     if np.any(bad_l) or np.any(bad_s):
         from rotorstab.units import rad_per_s_to_rpm
 
