@@ -551,7 +551,7 @@ def monodromy(system: LinearPeriodicSystem, rotor_speed, steps=None, *, scheme: 
             step_checked = check_subset(rotor_speed, steps, phase)
         step_error = _step_doubling(integrator, rotor_speed, steps, step_checked, phi, full, order, step_error)
         escalate = (np.any(step_error[step_checked] > CHECK_SAFETY * step_tolerance)
-                    or np.any(liouville > liouville_tolerance) or np.any(~np.isfinite(step_error[step_checked])))
+                    or np.any(~(liouville <= liouville_tolerance)) or np.any(~np.isfinite(step_error[step_checked])))
         if escalate and not np.all(step_checked):
             rest = ~step_checked
             step_error = _step_doubling(integrator, rotor_speed, steps, rest, phi, full, order, step_error)
