@@ -481,6 +481,7 @@ class ModalResults:
         colours = self.branch_colours()
         names = self.branch_names()
         any_change = False
+        notes = []                                  # (rpm, value, text, colour) of each label change
         for k in range(labels.shape[1]):
             keep = ~broken[:, k] & np.isfinite(values[:-1, k]) & np.isfinite(values[1:, k])
             points = np.stack([rpm, values[:, k]], axis=-1)
@@ -495,15 +496,15 @@ class ModalResults:
                 any_change = True
                 change = np.array(change)
                 ax.plot(rpm[change], values[change, k], ls="none", marker="|", ms=7, mew=1.2, color=colours[k])
-                for j in change[:4]:
-                    ax.annotate(str(labels[j, k]).replace(" (overdamped)", ""), (rpm[j], values[j, k]),
-                                textcoords="offset points", xytext=(3, 3), fontsize=6, color=colours[k])
+                notes.extend((rpm[j], values[j, k], str(labels[j, k]).replace(" (overdamped)", ""), colours[k])
+                             for j in change[:4])
             ax.plot([], [], color=colours[k], lw=1.6, label=names[k])
         if overdamped.any():
             ax.plot([], [], color="0.3", lw=0.8, ls=":", label="overdamped lag root")
         if any_change:
             ax.plot([], [], ls="none", marker="|", ms=7, color="0.3", label="label changes (… : see annotations)")
         ax.autoscale_view()
+        _place_notes(ax, notes)
 
     def _shade_unstable(self, ax):
         for low, high in self.unstable_ranges():
@@ -578,6 +579,61 @@ class ModalResults:
         ax.set_ylabel("max real part [1/s]")
         ax.grid(alpha=0.3)
         return fig
+
+
+#: Font size (points) of the label-change notes on the branch plots.
+NOTE_SIZE = 6
+
+
+def _note_offsets(points, texts, size: float = NOTE_SIZE, tries: int = 8, height: float = float("inf")):
+    """Offsets (points) that keep the notes of a plot apart: each note's box (text width
+    ≈ 0.65 em per character, one line high) starts at (3, 3) points from its point, and
+    is moved up, then down, a line at a time until it clears the boxes already placed
+    (notes placed from left to right) and stays within ``height`` points of the axes'
+    bottom; after ``tries`` lines each way it takes the least-covered place.
+    ``points``: the notes' points in points from the axes' lower left corner.
+
+    >>> _note_offsets([(0.0, 0.0), (5.0, 1.0), (200.0, 0.0)], ["body pitch", "regressing lag", "x"])
+    [(3.0, 3.0), (3.0, 10.5), (3.0, 3.0)]
+    """
+    line = 1.25 * size
+    placed, offsets = [], [None] * len(texts)
+    for i in sorted(range(len(texts)), key=lambda i: (points[i][0], points[i][1])):
+        x, y = points[i]
+        width = 0.65 * size * len(texts[i])
+        best = None
+        for lift in [0] + [s * k for k in range(1, tries + 1) for s in (1, -1)]:
+            dy = 3.0 + lift * line
+            if lift and not (line <= y + dy and y + dy + line <= height):
+                continue
+            box = (x + 3.0, y + dy, x + 3.0 + width, y + dy + line)
+            covered = sum(max(0.0, min(box[2], b[2]) - max(box[0], b[0])) * max(0.0, min(box[3], b[3]) - max(box[1], b[1]))
+                          for b in placed)
+            if best is None or covered < best[0]:
+                best = (covered, dy, box)
+            if covered == 0.0:
+                break
+        placed.append(best[2])
+        offsets[i] = (3.0, best[1])
+    return offsets
+
+
+def _place_notes(ax, notes) -> None:
+    """Annotate ``notes`` (rpm, value, text, colour) on ``ax`` without overlaps (:func:`_note_offsets`),
+    their points measured on the axes' current limits and size."""
+    notes = [n for n in notes if np.isfinite(n[0]) and np.isfinite(n[1])]
+    if not notes:
+        return
+    (x0, x1), (y0, y1) = ax.get_xlim(), ax.get_ylim()
+    box = ax.get_position()
+    width = box.width * ax.figure.get_figwidth() * 72.0
+    height = box.height * ax.figure.get_figheight() * 72.0
+    points = [((x - x0) / ((x1 - x0) or 1.0) * width, (y - y0) / ((y1 - y0) or 1.0) * height) for x, y, _, _ in notes]
+    for (x, y, text, colour), offset in zip(notes, _note_offsets(points, [n[2] for n in notes], height=height)):
+        moved = offset != (3.0, 3.0)                 # a moved note keeps a thin leader to its point
+        ax.annotate(text, (x, y), textcoords="offset points", xytext=offset, fontsize=NOTE_SIZE, color=colour,
+                    va="bottom", arrowprops=dict(arrowstyle="-", color=colour, lw=0.5, alpha=0.6,
+                                                 shrinkA=0, shrinkB=0) if moved else None)
 
 
 #: A label change is drawn only where the new label then lasts this fraction of the sweep (at least
