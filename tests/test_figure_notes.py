@@ -60,7 +60,9 @@ def test_crowded_notes_do_not_overlap_when_drawn(tmp_path):
     canvas = FigureCanvasAgg(fig)
     save_figure(fig, tmp_path / "coleman.png")          # laid out and drawn as the CLI saves it
     renderer = canvas.get_renderer()
-    texts = [t for t in fig.axes[0].texts if t.get_text().startswith("changed name")]
+    notes = [a for a in fig.axes[0].artists if hasattr(a, "annotations")]
+    assert len(notes) == 1
+    texts = notes[0].annotations
     assert len(texts) == 5
     from matplotlib.text import Text
 

@@ -619,21 +619,46 @@ def _note_offsets(points, texts, size: float = NOTE_SIZE, tries: int = 8, height
 
 
 def _place_notes(ax, notes) -> None:
-    """Annotate ``notes`` (rpm, value, text, colour) on ``ax`` without overlaps (:func:`_note_offsets`),
-    their points measured on the axes' current limits and size."""
+    """Annotate ``notes`` (rpm, value, text, colour) on ``ax`` without overlaps: an artist that
+    places them when the figure is drawn (:func:`_note_offsets`, on the axes' final limits and
+    size, so later ``set_ylim`` calls and the layout are taken into account)."""
+    from matplotlib.artist import Artist
+    from matplotlib.text import Annotation
+
     notes = [n for n in notes if np.isfinite(n[0]) and np.isfinite(n[1])]
     if not notes:
         return
-    (x0, x1), (y0, y1) = ax.get_xlim(), ax.get_ylim()
-    box = ax.get_position()
-    width = box.width * ax.figure.get_figwidth() * 72.0
-    height = box.height * ax.figure.get_figheight() * 72.0
-    points = [((x - x0) / ((x1 - x0) or 1.0) * width, (y - y0) / ((y1 - y0) or 1.0) * height) for x, y, _, _ in notes]
-    for (x, y, text, colour), offset in zip(notes, _note_offsets(points, [n[2] for n in notes], height=height)):
-        moved = offset != (3.0, 3.0)                 # a moved note keeps a thin leader to its point
-        ax.annotate(text, (x, y), textcoords="offset points", xytext=offset, fontsize=NOTE_SIZE, color=colour,
-                    va="bottom", arrowprops=dict(arrowstyle="-", color=colour, lw=0.5, alpha=0.6,
-                                                 shrinkA=0, shrinkB=0) if moved else None)
+
+    class LabelNotes(Artist):
+        """The label-change notes of one branch plot; ``annotations`` are those of the last draw."""
+
+        def __init__(self):
+            super().__init__()
+            self.annotations = []
+            self.set_zorder(3)
+            self.set_in_layout(False)
+
+        def draw(self, renderer):
+            if not self.get_visible():
+                return
+            axes = self.axes
+            scale = 72.0 / self.figure.dpi
+            corner = np.array(axes.bbox.p0)
+            xy = axes.transData.transform([(x, y) for x, y, _, _ in notes])
+            points = [tuple((p - corner) * scale) for p in xy]
+            offsets = _note_offsets(points, [n[2] for n in notes], height=axes.bbox.height * scale)
+            self.annotations = []
+            for (x, y, text, colour), offset in zip(notes, offsets):
+                leader = (dict(arrowstyle="-", color=colour, lw=0.5, alpha=0.6, shrinkA=0, shrinkB=0)
+                          if offset != (3.0, 3.0) else None)      # a moved note keeps a thin leader to its point
+                note = Annotation(text, (x, y), xycoords="data", textcoords="offset points", xytext=offset,
+                                  fontsize=NOTE_SIZE, color=colour, va="bottom", arrowprops=leader)
+                note.axes = axes
+                note.set_figure(self.figure)
+                note.draw(renderer)
+                self.annotations.append(note)
+
+    ax.add_artist(LabelNotes())
 
 
 #: A label change is drawn only where the new label then lasts this fraction of the sweep (at least
