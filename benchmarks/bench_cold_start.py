@@ -27,7 +27,7 @@ Pass: cold analyze median < 1.5 s, import median < 0.5 s, ``--help`` median < 1.
 cache and scratch runs give identical eigenvalues. The margins are wide enough that the line
 does not flip between runs.
 
-Run: ``PYTHONPATH=src python benchmarks/bench_cold_start.py [--repeats 5]``.
+Run: ``PYTHONPATH=src python benchmarks/bench_cold_start.py [--repeats 5]`` (``BENCH_BASELINE=<rev>`` for another baseline).
 """
 
 from __future__ import annotations
@@ -47,7 +47,7 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 #: The main branch before this work (issue 8, third session): 2.5 s CPU cold start.
-BASELINE = "b26612f"
+BASELINE = os.environ.get("BENCH_BASELINE", "b26612f")   # a git revision; BENCH_BASELINE=<rev> to choose
 
 SUMMARY = ("import json, numpy as np, rotorstab as rs; r = rs.analyze(rs.load_example('bousman')); "
            "lam = r.eigenvalues; ranges = r.unstable_ranges('rad/s'); r.least_damped(); {extra}"
