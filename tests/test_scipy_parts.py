@@ -59,3 +59,17 @@ def test_brentq_root_is_the_closed_form(root, scale, xtol):
     f = lambda x: scale * (x - root) * ((x - root) ** 2 + 1.0)
     got = scipy_parts.brentq(f, root - 7.0, root + 3.0, xtol=xtol)
     assert abs(got - root) <= 2 * xtol + 8.9e-16 * abs(root) + 1e-15
+
+
+def test_a_module_that_needs_its_package_is_imported_the_usual_way():
+    """scipy.sparse.csgraph's traversal extension imports its own package at load: the loader falls back
+    to the usual import (one module object, working), as it would for a future scipy whose _lsap did."""
+    got = _run(
+        "import json, sys, numpy as np\n"
+        "from rotorstab.analysis.scipy_parts import scipy_module\n"
+        "m = scipy_module('scipy.sparse.csgraph._traversal')\n"
+        "p = np.zeros((4, 4), bool); p[0, 2] = p[2, 0] = True\n"
+        "count, labels = m.connected_components(p, directed=False)\n"
+        "import scipy.sparse.csgraph as g\n"
+        "print(json.dumps([int(count), labels.tolist(), g.connected_components is m.connected_components]))\n")
+    assert got == [3, [0, 1, 0, 2], True]

@@ -14,8 +14,9 @@ scipy's own files: the code is scipy's either way.
 * A source module is executed under a private name and not registered: its
   package, imported later, runs its own copy as usual.
 
-When the subpackage is already imported, or the file is not where scipy keeps it
-(another layout or version), the module is imported the usual way.
+When the subpackage is already imported, the file is not where scipy keeps it, or
+the module turns out to need its package (another layout or version), it is
+imported the usual way.
 """
 
 from __future__ import annotations
@@ -52,8 +53,11 @@ def scipy_module(name: str):
             sys.modules[name] = module
             try:
                 spec.loader.exec_module(module)
+            except ImportError:                # it needs its package after all (another scipy): the usual way
+                sys.modules.pop(name, None)
+                return importlib.import_module(name)
             except BaseException:
-                del sys.modules[name]
+                sys.modules.pop(name, None)
                 raise
             return module
     path = folder / (leaf + ".py")
