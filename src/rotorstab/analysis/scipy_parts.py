@@ -78,8 +78,11 @@ def linear_sum_assignment(cost):
     return scipy_module("scipy.optimize._lsap").linear_sum_assignment(cost)
 
 
-def brentq(f, a: float, b: float, xtol: float = 2e-12, rtol: float = 4 * 2.220446049250313e-16,
-           maxiter: int = 100) -> float:
+#: scipy.optimize.brentq's smallest (and default) relative tolerance, 4 ε.
+MIN_RTOL = 4 * sys.float_info.epsilon
+
+
+def brentq(f, a: float, b: float, xtol: float = 2e-12, rtol: float = MIN_RTOL, maxiter: int = 100) -> float:
     """The root of ``f`` in ``[a, b]`` by :func:`scipy.optimize.brentq` (Brent 1973), without
     importing all of scipy.optimize.
 
@@ -92,7 +95,7 @@ def brentq(f, a: float, b: float, xtol: float = 2e-12, rtol: float = 4 * 2.22044
     >>> round(brentq(lambda x: x * x - 2.0, 0.0, 2.0), 12)
     1.414213562373
     """
-    if xtol <= 0 or rtol < 4 * 2.220446049250313e-16:
+    if xtol <= 0 or rtol < MIN_RTOL:
         raise ValueError(f"brentq needs xtol > 0 and rtol >= 4 eps (got {xtol}, {rtol})")
     zeros = None if "scipy.optimize" in sys.modules else scipy_module("scipy.optimize._zeros")
     if zeros is None or not hasattr(zeros, "_brentq"):
